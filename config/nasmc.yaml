@@ -17,23 +17,35 @@ limits:                    # applied to x_ref and to the command u
   max_accel: [1.0, 5.0]    # [m/s^2, rad/s^2]: per-sample rate limit max_accel*T0
 
 sliding:                   # surface (6)-(7) and reaching law (11)
-  lambda: [1.0, 1.0]       # lambda_i [1/s], integral weight of S; rho = lambda T0 - 1
-  alpha: [2.0, 2.0]        # alpha_i [1/s] of A, alpha T0 = 0.2; with u_Delta of (46) S(k+1) ~ (1 - alpha T0 - sqrt(1 + 2 alpha T0)) S(k), so alpha T0 must stay below ~0.4
+  lambda: [1.66, 1.66]     # lambda_i [1/s], integral weight of S; rho = lambda T0 - 1
+  alpha: [4.0, 4.0]        # alpha_i [1/s] of A, alpha T0 <= 1; with the robust term
+                           # S(k+1) ~ (1 - alpha T0 - kappa sqrt(1 + 2 alpha T0)) S(k) = 0.47 S(k) here
   eta: [0.01, 0.01]        # eta_i [m/s^2, rad/s^2]: eta T0 sign(S) term
   boundary_layer: [0.0, 0.0] # [m/s, rad/s]; 0 = sign(S) as in the paper, > 0 = S/phi saturated
 
 robust:                    # u_Delta = -Delta sign(S) of (46)
   enabled: true
   alpha0: 0.001            # alpha_0 of (41) [m/s]: bound on the one-step residual of (27)
+  gain: 0.1                # kappa_Delta in (0, 1]: Delta of (46) times this. 1 = as printed, which
+                           # makes S overshoot zero every sample (S(k+1) ~ -0.38 S(k) at alpha T0 = 0.2):
+                           # with a one-sample command delay that oscillates (bench/results/tracking.md)
   max: [0.05, 0.05]        # cap on Delta_i [m/s, rad/s]
 
 adaptation:                # (17)-(19), (28)-(30)
   f_structure: increment   # increment: f_hat = x(k) + Wf^T phi; plain: f_hat = Wf^T phi as printed
-  signal: surface          # surface: S_i(k) drives (28)-(30) as printed; prediction: x(k) - x_hat(k)
-  gamma_f: 0.2             # gamma_1 [-]
-  gamma_g: 0.5             # gamma_2 [1/(m/s)]
-  gamma_delta: 0.1         # gamma_3 [-]
-  g_init: [1.0, 1.0]       # g_hat(0) [-]: 1 = "the robot reaches the command in one sample"
+  law: rls                 # how Wf and g_hat learn. rls: least squares fit of x(k) on
+                           # [phi(x_bar(k-1)), u(k-1)] from the one-step prediction error (not in the
+                           # paper; include/nasmc/controller.h step 4). gradient: (28)-(29) as printed.
+                           # Wdelta follows (30) under both.
+  signal: surface          # what drives the gradient laws: surface: S_i(k) as printed; prediction: x(k) - x_hat(k)
+  gamma_f: 0.2             # gamma_1 [-] of (28), law gradient only
+  gamma_g: 0.5             # gamma_2 [1/(m/s)] of (29), law gradient only
+  gamma_delta: 0.0001      # gamma_3 [-] of (30). Small: with f and g fitted, little is left for Wdelta
+  g_init: [1.95, 1.95]     # g_hat(0) [-]: above any Pioneer's T0/theta1 (0.19-0.73), so the first
+                           # commands are gentle; the fit brings it down within seconds
+  rls_forgetting: 0.96     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10; follows load changes
+  rls_initial_covariance: 27.0 # P(0) = p0 I [-]
+  rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
   weight_init_std: 0.01    # std of the seeded random initial Wf, Wdelta [m/s]
   seed: 1                  # seed of that initialisation
 
@@ -48,13 +60,14 @@ projection:                # compact set chi_W of Sec. 4.3
 # by `scale`, then compared with 5 centres (rows of 8) of width sigma_j.
 rbf_f:
   scale: [0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 0.75, 1.745] # [m/s, rad/s, ...]
-  centres:                 # scaled units: one operating level per neuron
-    - [-1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0]
-    - [-0.5, -0.5, -0.5, -0.5, -0.5, -0.5, -0.5, -0.5]
+  centres:                 # scaled units: rest, then full reverse/forward on the linear inputs and on
+                           # the angular ones, so linear and angular motion move phi independently
     - [ 0.0,  0.0,  0.0,  0.0,  0.0,  0.0,  0.0,  0.0]
-    - [ 0.5,  0.5,  0.5,  0.5,  0.5,  0.5,  0.5,  0.5]
-    - [ 1.0,  1.0,  1.0,  1.0,  1.0,  1.0,  1.0,  1.0]
-  width: [2.0, 2.0, 2.0, 2.0, 2.0] # sigma_j [scaled]
+    - [-1.0,  0.0, -1.0,  0.0, -1.0,  0.0, -1.0,  0.0]
+    - [ 1.0,  0.0,  1.0,  0.0,  1.0,  0.0,  1.0,  0.0]
+    - [ 0.0, -1.0,  0.0, -1.0,  0.0, -1.0,  0.0, -1.0]
+    - [ 0.0,  1.0,  0.0,  1.0,  0.0,  1.0,  0.0,  1.0]
+  width: [3.0, 3.0, 3.0, 3.0, 3.0] # sigma_j [scaled]: wide, phi is smooth over the operating range
 rbf_delta:
   scale: [0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745] # S [m/s, rad/s], then speeds
   centres:

@@ -139,6 +139,22 @@ static inline void fz_check_weights(const nasmc_controller *c)
         FZ_CHECK(st->w_g[i] >= s->g_min && st->w_g[i] <= s->g_max,
                  "g_hat[%d] = %g outside [%g, %g]", i, st->w_g[i], s->g_min,
                  s->g_max);
+        {
+            /* the least squares covariance: finite, symmetric, positive
+             * diagonal, trace under its cap */
+            double trace = 0.0;
+            int j, l;
+            for (j = 0; j < NASMC_RLS_PARAMS; ++j) {
+                FZ_CHECK(isfinite(st->rls_cov[i][j][j]) && st->rls_cov[i][j][j] > 0.0,
+                         "P[%d][%d][%d] = %g", i, j, j, st->rls_cov[i][j][j]);
+                trace += st->rls_cov[i][j][j];
+                for (l = 0; l < NASMC_RLS_PARAMS; ++l)
+                    FZ_CHECK(st->rls_cov[i][j][l] == st->rls_cov[i][l][j],
+                             "P[%d] not symmetric at (%d, %d)", i, j, l);
+            }
+            FZ_CHECK(trace <= s->rls_max_trace * (1.0 + 1e-9), "trace(P[%d]) = %g > %g",
+                     i, trace, s->rls_max_trace);
+        }
     }
 }
 

@@ -20,7 +20,8 @@ static double *real_field(nasmc_settings *s, unsigned idx)
     double *const scalars[] = {
         &s->t0, &s->a, &s->robust_alpha0, &s->gamma_f, &s->gamma_g,
         &s->gamma_delta, &s->bound_f, &s->bound_delta, &s->g_min, &s->g_max,
-        &s->weight_init_std};
+        &s->weight_init_std, &s->robust_gain, &s->rls_forgetting,
+        &s->rls_initial_covariance, &s->rls_max_trace};
     double *const pairs[] = {
         s->kinematic.gain, s->kinematic.saturation, s->max_speed, s->max_accel,
         s->lambda, s->alpha, s->eta, s->boundary_layer, s->robust_max, s->g_init,
@@ -59,6 +60,7 @@ static void edit_setting(nasmc_settings *s, fz_reader *r)
     case 253: s->f_structure = (nasmc_f_structure)(int8_t)fz_u8(r); return;
     case 252: s->adaptation_signal = (nasmc_adaptation_signal)(int8_t)fz_u8(r); return;
     case 251: s->seed = fz_u64(r); return;
+    case 250: s->adaptation_law = (nasmc_adaptation_law)(int8_t)fz_u8(r); return;
     default: {
         double *f = real_field(s, field);
         *f = fz_double(r);

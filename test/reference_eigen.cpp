@@ -173,6 +173,11 @@ NasmcReference::NasmcReference(const nasmc_settings& settings,
     }
   }
   w_g_ = vec2(initial.w_g);
+  for (int i = 0; i < 2; ++i) {
+    rls_cov_[i].resize(NASMC_RLS_PARAMS, NASMC_RLS_PARAMS);
+    for (int j = 0; j < NASMC_RLS_PARAMS; ++j)
+      for (int l = 0; l < NASMC_RLS_PARAMS; ++l) rls_cov_[i](j, l) = initial.rls_cov[i][j][l];
+  }
   e_sum_ = vec2(initial.e_sum);
   x_prev_ = vec2(initial.x_prev);
   u_prev_ = vec2(initial.u_prev);
@@ -212,6 +217,8 @@ nasmc_state NasmcReference::initial_state(const nasmc_settings& settings) {
   st.w_g[0] = settings.g_init[0];
   st.w_g[1] = settings.g_init[1];
   for (int i = 0; i < 6; ++i) st.theta_hat[i] = settings.adaptive_theta_init.theta[i];
+  for (auto& p : st.rls_cov)
+    for (int j = 0; j < NASMC_RLS_PARAMS; ++j) p[j][j] = settings.rls_initial_covariance;
   return st;
 }
 
@@ -283,16 +290,37 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     bool updated = false;
     if (adaptive && have_prev_ && !in.freeze_adaptation) {
       for (int i = 0; i < 2; ++i) {
-        if (clipped_prev_(i)) continue;
+        // The error signal of the gradient laws: S_i(k) as printed, or the
+        // one-step prediction error x_i(k) - x_hat_i(k) (adaptation_signal).
+        // Driven by S they skip a channel clipped at k-1.
+        const bool by_surface = st_.adaptation_signal == NASMC_ADAPT_SURFACE;
+        const double prediction_error = x(i) - x_pred_(i);
+        const double err = by_surface ? s(i) : prediction_error;
+        const bool gradient_ok = !(by_surface && clipped_prev_(i));
+        const bool rls = st_.adaptation_law == NASMC_LAW_RLS;
+        if (!gradient_ok && !rls) continue;
         updated = true;
-        // The error signal: S_i(k) as printed, or the one-step prediction
-        // error x_i(k) - x_hat_i(k) (adaptation_signal).
-        const double err = st_.adaptation_signal == NASMC_ADAPT_PREDICTION
-                               ? x(i) - x_pred_(i)
-                               : s(i);
-        w_f_.row(i) += st_.gamma_f * err * phi_prev_.transpose();
-        w_g_(i) += st_.gamma_g * err * u_prev_(i);
-        w_delta_.row(i) += st_.gamma_delta * err * psi_prev_.transpose();
+        if (rls) {
+          // Textbook exponentially weighted least squares on
+          // q = [phi(k-1); u_i(k-1)] for [W_fi, g_hat_i].
+          VectorXd q(NASMC_RLS_PARAMS);
+          q << phi_prev_, u_prev_(i);
+          MatrixXd& p = rls_cov_[i];
+          const double mu = st_.rls_forgetting;
+          const VectorXd gain = p * q / (mu + q.dot(p * q));
+          VectorXd theta(NASMC_RLS_PARAMS);
+          theta << w_f_.row(i).transpose(), w_g_(i);
+          theta += gain * prediction_error;
+          w_f_.row(i) = theta.head(NASMC_NEURONS).transpose();
+          w_g_(i) = theta(NASMC_NEURONS);
+          p = (p - gain * q.transpose() * p) / mu;
+          const double trace = p.trace();
+          if (trace > st_.rls_max_trace) p *= st_.rls_max_trace / trace;
+        } else {
+          w_f_.row(i) += st_.gamma_f * err * phi_prev_.transpose();
+          w_g_(i) += st_.gamma_g * err * u_prev_(i);
+        }
+        if (gradient_ok) w_delta_.row(i) += st_.gamma_delta * err * psi_prev_.transpose();
         const double nf = w_f_.row(i).norm();
         if (nf > st_.bound_f) {
           w_f_.row(i) *= st_.bound_f / nf;
@@ -330,12 +358,12 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     for (int i = 0; i < 2; ++i) {
       // (41)-(46): theta2 = (|alpha T0 S| + alpha0)^2,
       // theta1 = 2 |alpha T0 S| + 2 alpha0 + 2 |S|,
-      // Delta = (-theta2 + sqrt(theta1^2 - 4 theta2)) / 2, capped.
+      // Delta = kappa (-theta2 + sqrt(theta1^2 - 4 theta2)) / 2, capped.
       const double p = std::fabs(alpha_(i) * t0 * s(i));
       const double th2 = (p + st_.robust_alpha0) * (p + st_.robust_alpha0);
       const double th1 = 2.0 * p + 2.0 * st_.robust_alpha0 + 2.0 * std::fabs(s(i));
       double delta = 0.5 * (-th2 + std::sqrt(th1 * th1 - 4.0 * th2));
-      delta = clamp(delta, 0.0, st_.robust_max[i]);
+      delta = clamp(st_.robust_gain * delta, 0.0, st_.robust_max[i]);
       u_delta(i) = -delta * sg(i);
     }
   }

@@ -97,6 +97,7 @@ class NasmcReference {
   const MatrixXd& w_delta() const { return w_delta_; }  // 2 x m
   const VectorXd& e_sum() const { return e_sum_; }
   const VectorXd& u_prev() const { return u_prev_; }
+  const MatrixXd& rls_covariance(int channel) const { return rls_cov_[channel]; }
   bool have_prev() const { return have_prev_; }
 
 
@@ -109,6 +110,7 @@ class NasmcReference {
   VectorXd oracle_kappa_;
   // State.
   MatrixXd w_f_, w_delta_;
+  MatrixXd rls_cov_[2];  // P_i, (m + 1) x (m + 1)
   VectorXd w_g_, e_sum_, x_prev_, u_prev_, s_prev_, x_pred_, phi_prev_,
       psi_prev_;
   VectorXd e_p_prev_;

@@ -1,6 +1,8 @@
 // Closed-loop behaviour of the controllers on the shipped scenarios.
 #include <gtest/gtest.h>
 
+#include <glob.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -57,6 +59,29 @@ TEST(ClosedLoop, DisturbedPentagonNasmcMeetsItsBoundAndBeatsSmc) {
   // the same law with adaptation off.
   EXPECT_LT(nasmc.rms_position_error_after_settle_m,
             0.5 * smc.rms_position_error_after_settle_m);
+}
+
+// The tracking comparison of bench/tracking, as a guard with margin: on
+// every shipped scenario the NA-SMC stays within 1.5x of the oracle (the
+// same law knowing f and g; bench/results/tracking.md has the measured
+// ratios, at most 1.34), and on every scenario but the nominal pentagon
+// within 1.1x of the best of smc, pid, kinematic and adaptive.
+TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
+  glob_t g;
+  ASSERT_EQ(glob((nasmc::default_config_dir() + "/scenarios/*.yaml").c_str(), 0, nullptr, &g), 0);
+  ASSERT_GE(g.gl_pathc, 8u);
+  for (std::size_t i = 0; i < g.gl_pathc; ++i) {
+    const Scenario sc = nasmc::load_scenario(g.gl_pathv[i]);
+    const double nasmc = run(sc, NASMC_NASMC).rms_position_error_after_settle_m;
+    const double oracle = run(sc, NASMC_ORACLE).rms_position_error_after_settle_m;
+    EXPECT_LT(nasmc, 1.5 * oracle) << sc.name;
+    if (sc.name == "pentagon_nominal") continue;
+    double best_peer = 1e9;
+    for (auto type : {NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE})
+      best_peer = std::min(best_peer, run(sc, type).rms_position_error_after_settle_m);
+    EXPECT_LT(nasmc, 1.1 * best_peer) << sc.name;
+  }
+  globfree(&g);
 }
 
 TEST(ClosedLoop, RunsRepeatExactlyForTheSameSeed) {

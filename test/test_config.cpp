@@ -48,6 +48,8 @@ TEST(Config, ShippedYamlEqualsTheCoreDefaults) {
   }
   EXPECT_EQ(from_file.type, defaults.type);
   EXPECT_EQ(from_file.f_structure, defaults.f_structure);
+  EXPECT_EQ(from_file.adaptation_law, defaults.adaptation_law);
+  EXPECT_EQ(from_file.adaptation_signal, defaults.adaptation_signal);
 }
 
 TEST(Config, EveryShippedScenarioLoads) {
@@ -81,6 +83,20 @@ TEST(Config, WrongCountAndNonNumbersAreNamed) {
   const std::string nan = error_of(
       [&] { nasmc::apply_controller_yaml(YAML::Load("adaptation: {gamma_f: .nan}"), &s, "f"); });
   EXPECT_NE(nan.find("adaptation.gamma_f"), std::string::npos) << nan;
+}
+
+TEST(Config, AdaptationLawWordIsReadAndCheckedByName) {
+  nasmc_settings s;
+  nasmc_settings_default(&s);
+  EXPECT_EQ(s.adaptation_law, NASMC_LAW_RLS);
+  nasmc::apply_controller_yaml(YAML::Load("adaptation: {law: gradient}"), &s, "f");
+  EXPECT_EQ(s.adaptation_law, NASMC_LAW_GRADIENT);
+  nasmc::apply_controller_yaml(YAML::Load("adaptation: {law: rls}"), &s, "f");
+  EXPECT_EQ(s.adaptation_law, NASMC_LAW_RLS);
+  const std::string err = error_of(
+      [&] { nasmc::apply_controller_yaml(YAML::Load("adaptation: {law: kalman}"), &s, "f"); });
+  EXPECT_NE(err.find("adaptation.law"), std::string::npos) << err;
+  EXPECT_NE(err.find("kalman"), std::string::npos) << err;
 }
 
 TEST(Config, OutOfRangeValueFailsValidationByName) {

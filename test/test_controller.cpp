@@ -187,7 +187,10 @@ void lockstep(const nasmc_settings& s, const nasmc_plant_settings& ps,
       const nasmc_state& st = loop.ctl.state;
       for (int i = 0; i < 2; ++i) {
         for (int j = 0; j < NASMC_NEURONS; ++j) {
-          EXPECT_NEAR(st.w_f[i][j], ref.w_f()(i, j), kMatch) << "w_f " << k;
+          // relative: the plain form learns weights of order 1 and more
+          EXPECT_NEAR(st.w_f[i][j], ref.w_f()(i, j),
+                      kMatch * std::max(1.0, std::fabs(ref.w_f()(i, j))))
+              << "w_f " << k;
           EXPECT_NEAR(st.w_delta[i][j], ref.w_delta()(i, j), kMatch) << "w_delta " << k;
         }
         EXPECT_NEAR(st.w_g[i], ref.g_hat()(i), kMatch) << "w_g " << k;
@@ -223,14 +226,42 @@ TEST(ControllerVsReference, NasmcIncrementMatchesOverAClosedLoop) {
 
 TEST(ControllerVsReference, NasmcPredictionSignalMatches) {
   nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_GRADIENT;
   s.adaptation_signal = NASMC_ADAPT_PREDICTION;
   s.gamma_f *= 3;
+  lockstep(s, disturbed_plant(), pentagon(), kLockstepSteps, nullptr, rough_inputs);
+}
+
+// (28)-(30) as printed: gradient law driven by S.
+TEST(ControllerVsReference, NasmcGradientLawMatches) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_GRADIENT;
+  s.adaptation_signal = NASMC_ADAPT_SURFACE;
+  s.gamma_delta = 0.1;
+  s.g_init[0] = s.g_init[1] = 1.0;
+  lockstep(s, disturbed_plant(), pentagon(), kLockstepSteps, nullptr, rough_inputs);
+}
+
+// The least squares law with a slow forgetting factor and a low trace cap,
+// so that the cap acts during the run; W_delta driven by the prediction.
+TEST(ControllerVsReference, NasmcLeastSquaresWithCapAndPredictionSignalMatches) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_RLS;
+  s.adaptation_signal = NASMC_ADAPT_PREDICTION;
+  s.rls_forgetting = 0.9;
+  s.rls_initial_covariance = 5.0;
+  s.rls_max_trace = 31.0;
+  s.gamma_delta = 0.05;
   lockstep(s, disturbed_plant(), pentagon(), kLockstepSteps, nullptr, rough_inputs);
 }
 
 TEST(ControllerVsReference, NasmcPlainMatchesOverAClosedLoop) {
   nasmc_settings s = default_settings(NASMC_NASMC);
   s.f_structure = NASMC_F_PLAIN;
+  // Least squares on the plain form grows weights of order 1 whose last
+  // digits the two implementations round differently; the fit itself is
+  // checked on the increment form.
+  s.adaptation_law = NASMC_LAW_GRADIENT;
   lockstep(s, disturbed_plant(), pentagon(), kLockstepSteps, nullptr, rough_inputs);
 }
 
@@ -429,6 +460,137 @@ TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
   });
 }
 
+// One least squares step by hand: P = p0 I, weights zero, so
+//   K = p0 q / (mu + p0 |q|^2),  [W_fi, g_hat_i] = g_init e_6 + K r,
+//   P' = (p0 I - p0^2 q q^T / (mu + p0 |q|^2)) / mu.
+TEST(ControllerStep, LeastSquaresStepMatchesHandArithmetic) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_RLS;
+  s.weight_init_std = 0.0;
+  s.gamma_delta = 0.0;
+  s.rls_forgetting = 0.9;
+  s.rls_initial_covariance = 2.0;
+  s.rls_max_trace = 1e6;
+  nasmc_controller c = make_controller(s);
+  // Step k-1 as the state remembers it.
+  const double phi[NASMC_NEURONS] = {0.5, 0.25, 0.125, 0.1, 0.05};
+  const double u_prev[2] = {0.3, -0.2};
+  const double x_pred[2] = {0.25, -0.1};
+  std::memcpy(c.state.phi_prev, phi, sizeof phi);
+  c.state.u_prev[0] = u_prev[0];
+  c.state.u_prev[1] = u_prev[1];
+  c.state.x_pred[0] = x_pred[0];
+  c.state.x_pred[1] = x_pred[1];
+  c.state.have_prev = 1;
+  nasmc_input in;
+  std::memset(&in, 0, sizeof in);
+  in.speed[0] = 0.27;  // r = +0.02
+  in.speed[1] = -0.13; // r = -0.03
+  nasmc_output out;
+  nasmc_controller_step(&c, &in, &out);
+  ASSERT_EQ(out.status & NASMC_STATUS_INPUT_REJECTED, 0u);
+  double qq = 0.0;
+  for (double v : phi) qq += v * v;
+  for (int i = 0; i < 2; ++i) {
+    const double r = in.speed[i] - x_pred[i];
+    const double q2 = qq + u_prev[i] * u_prev[i];
+    const double k = 2.0 / (0.9 + 2.0 * q2);
+    for (int j = 0; j < NASMC_NEURONS; ++j)
+      EXPECT_NEAR(c.state.w_f[i][j], k * phi[j] * r, 1e-15) << i << " " << j;
+    EXPECT_NEAR(c.state.w_g[i], s.g_init[i] + k * u_prev[i] * r, 1e-15) << i;
+    for (int j = 0; j < NASMC_RLS_PARAMS; ++j) {
+      const double qj = j < NASMC_NEURONS ? phi[j] : u_prev[i];
+      for (int l = 0; l < NASMC_RLS_PARAMS; ++l) {
+        const double ql = l < NASMC_NEURONS ? phi[l] : u_prev[i];
+        const double want = ((j == l ? 2.0 : 0.0) - 4.0 * qj * ql / (0.9 + 2.0 * q2)) / 0.9;
+        EXPECT_NEAR(c.state.rls_cov[i][j][l], want, 1e-13) << i << " " << j << " " << l;
+      }
+    }
+  }
+}
+
+// The fit predicts the robot: on a figure eight (both speeds keep
+// changing) from g_hat(0) = 1.95 and near-zero weights, the one-step
+// prediction x_hat(k) made at k-1 is good to 1 mm/s after 40 s, several
+// times better than the gradient law (28)-(29) on the same run, and
+// g_hat lies within 50 % of the true T0/theta. g_hat alone is not pinned
+// down: u(k-1) is also an input of phi, and u(k) ~ u(k-1).
+double prediction_rms(nasmc_adaptation_law law, double g_hat_out[2]) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = law;
+  if (law == NASMC_LAW_GRADIENT) s.gamma_delta = 0.1;
+  nasmc_plant_settings ps = nominal_plant();
+  nasmc_trajectory eight;
+  nasmc_trajectory_default(&eight);
+  eight.type = NASMC_TRAJ_LEMNISCATE;
+  eight.size = 1.5;
+  eight.period = 40.0;
+  eight.center[0] = eight.center[1] = 0.0;
+  ps.initial_pose[0] = -0.1414;
+  ps.initial_pose[1] = -0.1414;
+  ps.initial_pose[2] = 0.7854;
+  Loop loop(s, ps, eight);
+  double pred[2] = {0, 0}, sq = 0;
+  int n = 0;
+  loop.run(800, nullptr, [&](long k, const nasmc_input& in, const nasmc_output&) {
+    if (k >= 400) {
+      for (int i = 0; i < 2; ++i) sq += (in.speed[i] - pred[i]) * (in.speed[i] - pred[i]);
+      ++n;
+    }
+    pred[0] = loop.ctl.state.x_pred[0];
+    pred[1] = loop.ctl.state.x_pred[1];
+  });
+  g_hat_out[0] = loop.ctl.state.w_g[0];
+  g_hat_out[1] = loop.ctl.state.w_g[1];
+  return std::sqrt(sq / (2 * n));
+}
+
+TEST(ControllerStep, LeastSquaresPredictsTheRobot) {
+  double g_rls[2], g_grad[2];
+  const double rls = prediction_rms(NASMC_LAW_RLS, g_rls);
+  const double grad = prediction_rms(NASMC_LAW_GRADIENT, g_grad);
+  EXPECT_LT(rls, 1e-3);
+  EXPECT_LT(5 * rls, grad) << "least squares " << rls << ", gradient " << grad;
+  nasmc_theta theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+  const nasmc_kappa kappa = nasmc_kappa_from_theta(&theta, kT0);
+  double g[2];
+  nasmc_dynamics_g(&kappa, g);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(g_rls[i], 0.5 * g[i]) << i;
+    EXPECT_LT(g_rls[i], 1.5 * g[i]) << i;
+  }
+}
+
+// Nothing excites a robot held at rest: P must not wind up past its cap,
+// stays symmetric with a positive diagonal, and the weights stay put.
+TEST(ControllerStep, LeastSquaresCovarianceStaysCappedWithoutExcitation) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  nasmc_controller c = make_controller(s);
+  nasmc_input in;
+  std::memset(&in, 0, sizeof in);  // at rest, reference at rest at the pose
+  in.pose[0] = -kA;
+  for (int j = 0; j < 3; ++j) in.ref[j][0] = 0.0;
+  nasmc_output out;
+  double max_trace = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    nasmc_controller_step(&c, &in, &out);
+    for (int i = 0; i < 2; ++i) {
+      double trace = 0.0;
+      for (int j = 0; j < NASMC_RLS_PARAMS; ++j) {
+        ASSERT_GT(c.state.rls_cov[i][j][j], 0.0) << k;
+        trace += c.state.rls_cov[i][j][j];
+        for (int l = 0; l < NASMC_RLS_PARAMS; ++l)
+          ASSERT_EQ(c.state.rls_cov[i][j][l], c.state.rls_cov[i][l][j]) << k;
+      }
+      max_trace = std::max(max_trace, trace);
+    }
+    ASSERT_TRUE(std::isfinite(out.u[0]) && std::isfinite(out.u[1])) << k;
+  }
+  EXPECT_LE(max_trace, s.rls_max_trace * (1 + 1e-12));
+  // The cap is reached: without it the trace would be p0 6 / 0.96^20000.
+  EXPECT_GT(max_trace, 0.99 * s.rls_max_trace);
+}
+
 // ------------------------------------------------------------ validation
 
 bool message_names(const char* msg, std::initializer_list<const char*> names) {
@@ -513,6 +675,30 @@ TEST(ControllerInit, RefusesBadGains) {
   s = good;
   s.bound_f = 0.0;
   expect_refused(s, {"bound_f"}, "bound_f 0");
+  for (double g : {0.0, -0.5, 1.5, kNaN}) {
+    s = good;
+    s.robust_gain = g;
+    expect_refused(s, {"robust.gain"}, "robust gain");
+  }
+  for (double mu : {0.0, 0.4, 1.01, kNaN, kInf}) {
+    s = good;
+    s.rls_forgetting = mu;
+    expect_refused(s, {"rls_forgetting"}, "forgetting factor");
+  }
+  for (double p0 : {0.0, -1.0, kNaN, 1e7}) {
+    s = good;
+    s.rls_initial_covariance = p0;
+    expect_refused(s, {"rls_initial_covariance"}, "initial covariance");
+  }
+  s = good;
+  s.rls_max_trace = NASMC_RLS_PARAMS * s.rls_initial_covariance * 0.9;
+  expect_refused(s, {"rls_max_trace"}, "trace cap below trace(P(0))");
+  s = good;
+  s.rls_max_trace = kNaN;
+  expect_refused(s, {"rls_max_trace"}, "trace cap NaN");
+  s = good;
+  s.adaptation_law = static_cast<nasmc_adaptation_law>(7);
+  expect_refused(s, {"adaptation.law"}, "unknown law");
 }
 
 TEST(ControllerInit, RefusesEmptyOrInvertedGRange) {
@@ -754,9 +940,12 @@ TEST(ControllerStep, FreezeAdaptationKeepsTheWeights) {
 }
 
 TEST(ControllerStep, ClippedChannelSkipsAdaptationAndIntegral) {
-  // A channel clipped at k-1 takes no update at k (the plant did not see
-  // u(k-1)); a channel clipped at k does not integrate e(k).
+  // Gradient law driven by S: a channel clipped at k-1 takes no update at
+  // k (the law did not get the command it asked for); a channel clipped at
+  // k does not integrate e(k).
   nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_GRADIENT;
+  s.gamma_delta = 0.1;
   s.max_accel[1] = 0.6;  // a slow angular channel, clipped often
   Loop loop(s, disturbed_plant(), pentagon());
   int skipped = 0, integrated = 0;
@@ -784,6 +973,32 @@ TEST(ControllerStep, ClippedChannelSkipsAdaptationAndIntegral) {
   });
   EXPECT_GT(skipped, 10);
   EXPECT_GT(integrated, 10);
+}
+
+// Least squares law: the fit of a clipped channel goes on (x_hat used the
+// command as sent, so the prediction error is still the model's), while
+// the S-driven W_delta of that channel holds.
+TEST(ControllerStep, ClippedChannelKeepsFittingUnderLeastSquares) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_RLS;
+  s.adaptation_signal = NASMC_ADAPT_SURFACE;
+  s.gamma_delta = 0.1;
+  s.max_accel[1] = 0.6;
+  Loop loop(s, disturbed_plant(), pentagon());
+  int fitted = 0, held = 0;
+  nasmc_state before = loop.ctl.state;
+  loop.run(600, nullptr, [&](long, const nasmc_input& in, const nasmc_output& out) {
+    const nasmc_state& st = loop.ctl.state;
+    if (before.have_prev && before.clipped_prev[1] && !in.freeze_adaptation &&
+        !(out.status & NASMC_STATUS_INPUT_REJECTED)) {
+      if (std::memcmp(st.w_f[1], before.w_f[1], sizeof st.w_f[1]) != 0) ++fitted;
+      EXPECT_EQ(std::memcmp(st.w_delta[1], before.w_delta[1], sizeof st.w_delta[1]), 0);
+      ++held;
+    }
+    before = st;
+  });
+  EXPECT_GT(held, 10);
+  EXPECT_EQ(fitted, held);
 }
 
 // ----------------------------------------------------------------- limits
@@ -858,6 +1073,13 @@ TEST(ControllerStep, WeightsStayInTheCompactSetUnderPersistentDisturbance) {
 TEST(ControllerStep, NominalModelDrivesSToZeroAndLyapunovDecreases) {
   constexpr int kSteps = 3000;
   nasmc_settings s = default_settings(NASMC_NASMC);
+  // The Lyapunov argument (31)-(48) is the gradient law's, with the
+  // printed reaching law.
+  s.adaptation_law = NASMC_LAW_GRADIENT;
+  s.gamma_delta = 0.1;
+  s.g_init[0] = s.g_init[1] = 1.0;
+  s.alpha[0] = s.alpha[1] = 2.0;
+  s.lambda[0] = s.lambda[1] = 1.0;
   // A continuous switching term: with sign(S) a discrete-time law can only
   // hold S in a band of width ~eta T0 (see the next test), not at zero.
   s.boundary_layer[0] = s.boundary_layer[1] = 0.05;

@@ -35,6 +35,12 @@
  *   g_min, g_max             g_hat_i in [g_min, g_max]: sigma_g, sign kept
  *   robust_alpha0            alpha_0 of (41) [m/s]: designer's bound on the
  *                            one-step residual of (27)
+ *   robust_gain              kappa_Delta: u_Delta = -kappa_Delta Delta sign(S),
+ *                            Delta of (46); 1 = as printed
+ *   rls_forgetting           mu, forgetting factor of the least squares
+ *                            law (not in the paper; see step 4)
+ *   rls_initial_covariance,  P_i(0) = p0 I and the cap on trace(P_i)
+ *   rls_max_trace
  *   out.u_delta              u_Delta = -Delta sign(S) (16),(46)
  *   out.u                    u(k) (16), the speed command [m/s, rad/s]
  *   out.f_hat, g_hat,        f_hat (17), g_hat (18), delta_hat (19)
@@ -45,26 +51,41 @@
  *  2. Pose k+1 predicted by (1) with the measured x(k) and no slip;
  *     x_ref(k+1) from (3) at that pose with r_ref(k+1), r_ref(k+2).
  *  3. e(k) (5) and S(k) (6) from the integral of e(0..k-1).
- *  4. Adaptation (28)-(30) in practical form: S(k) is the first surface
- *     value that shows the effect of u(k-1), so it updates the weights with
- *     the regressors of step k-1:
- *       W_fi     += gamma_1 S_i(k) phi(x_bar(k-1))
- *       g_hat_i  += gamma_2 S_i(k) u_i(k-1)
- *       W_deltai += gamma_3 S_i(k) psi(S_bar(k-1))
- *     then projection onto chi_W. With adaptation_signal =
- *     NASMC_ADAPT_PREDICTION the error signal S_i(k) is replaced by
- *     r_i(k) = x_i(k) - x_hat_i(k), x_hat(k) = f_hat + g_hat u + delta_hat
- *     of step k-1 with the command actually sent: by (27) r is the
- *     approximation error W~_g u + W~_f phi + W~_delta psi + eps alone,
- *     without the designed decay of S and without the jumps of x_ref at
- *     path corners, which the surface form attributes to the model.
- *     Skipped for a channel whose command was
- *     clipped at k-1 (the plant did not see u(k-1)), after a rejected input,
- *     or when the input asks to freeze adaptation.
+ *  4. Adaptation in practical form: the first measurement that shows the
+ *     effect of u(k-1) is x(k), so every update uses the regressors of
+ *     step k-1. The error signal s_i(k) is S_i(k) as printed, or with
+ *     adaptation_signal = NASMC_ADAPT_PREDICTION the one-step prediction
+ *     error r_i(k) = x_i(k) - x_hat_i(k), x_hat(k) = f_hat + g_hat u +
+ *     delta_hat of step k-1 with the command actually sent: by (27) r is
+ *     the approximation error W~_g u + W~_f phi + W~_delta psi + eps alone,
+ *     without the designed decay of S and the jumps of x_ref at corners.
+ *     adaptation_law = NASMC_LAW_GRADIENT, (28)-(30):
+ *       W_fi     += gamma_1 s_i(k) phi(x_bar(k-1))
+ *       g_hat_i  += gamma_2 s_i(k) u_i(k-1)
+ *       W_deltai += gamma_3 s_i(k) psi(S_bar(k-1))
+ *     adaptation_law = NASMC_LAW_RLS (default): [W_fi, g_hat_i] is the
+ *     exponentially weighted least squares fit of x_i(k) on the regressor
+ *     q = [phi(x_bar(k-1)), u_i(k-1)], updated from r_i(k):
+ *       K = P q / (mu + q^T P q),  [W_fi, g_hat_i] += K r_i(k),
+ *       P = (P - K q^T P) / mu,    trace(P) capped at rls_max_trace,
+ *     and W_deltai by (30) as above. The gradient law moves the weights
+ *     along one regressor at a time, so with the strongly correlated
+ *     Gaussian features it learns f and g slowly and trades one for the
+ *     other; least squares decorrelates them and needs no step size. The
+ *     Lyapunov argument (31)-(48) covers the gradient law only.
+ *     Then projection onto chi_W. A gradient update driven by S skips a
+ *     channel whose command was clipped at k-1 (the law did not get the
+ *     command it asked for); updates driven by r do not, since x_hat used
+ *     the command as sent. No update after a rejected input or when the
+ *     input asks to freeze adaptation.
  *  5. Regressors of step k: x_bar(k) = [x(k), x(k-1), x_ref(k+1), u(k-1)],
  *     S_bar(k) = [S(k), S(k-1), x_ref(k+1), u(k-1)] (u(k-1) in place of the
  *     printed u(k), which does not exist yet).
- *  6. Control law (16) with (17)-(19) and u_Delta of (46).
+ *  6. Control law (16) with (17)-(19) and u_Delta of (46) times
+ *     kappa_Delta: at kappa_Delta = 1, Delta ~ |S| sqrt(1 + 2 alpha T0)
+ *     makes S overshoot zero every sample (S(k+1) ~ -0.38 S(k) at
+ *     alpha T0 = 0.2), which a one-sample command delay or the rate limit
+ *     turns into an oscillation.
  *  7. Limits: rate (max_accel T0) then magnitude (max_speed); the sliding
  *     integral skips e(k) on a clipped channel (anti-windup).
  *
@@ -127,6 +148,16 @@ typedef enum {
                                 error x(k) - x_hat(k), see below */
 } nasmc_adaptation_signal;
 
+/* How W_f and g_hat learn; W_delta always follows (30). */
+typedef enum {
+    NASMC_LAW_GRADIENT = 0, /* (28)-(29) as printed, driven by the signal */
+    NASMC_LAW_RLS           /* recursive least squares on the one-step
+                               prediction error, see below */
+} nasmc_adaptation_law;
+
+/* Parameters one channel's least squares estimates: [W_fi, g_hat_i]. */
+#define NASMC_RLS_PARAMS (NASMC_NEURONS + 1)
+
 typedef enum {
     NASMC_OK = 0,
     NASMC_ERR_NULL,          /* a NULL pointer argument */
@@ -175,17 +206,23 @@ typedef struct {
     /* Robust term (46). */
     int robust_enabled;
     double robust_alpha0;  /* alpha_0 [m/s or rad/s], >= 0 */
+    double robust_gain;    /* kappa_Delta in (0, 1]: Delta_i scaled by it;
+                              1 = (46) as printed */
     double robust_max[2];  /* cap on Delta_i, > 0 */
 
     /* Neural approximators (14)-(19) and adaptation (28)-(30). */
     nasmc_f_structure f_structure;
     nasmc_adaptation_signal adaptation_signal;
+    nasmc_adaptation_law adaptation_law;
     nasmc_rbf rbf_f;     /* phi over x_bar */
     nasmc_rbf rbf_delta; /* psi over S_bar */
     double gamma_f, gamma_g, gamma_delta; /* >= 0 */
     double bound_f, bound_delta;          /* sigma_f, sigma_delta, > 0 */
     double g_min, g_max;                  /* 0 < g_min < g_max */
     double g_init[2];                     /* g_hat(0), in [g_min, g_max] */
+    double rls_forgetting;         /* forgetting factor mu, in [0.5, 1] */
+    double rls_initial_covariance; /* P_i(0) = p0 I, > 0 */
+    double rls_max_trace;          /* trace(P_i) capped here, > 0 */
     double weight_init_std;               /* random W_f, W_delta at start */
     uint64_t seed;                        /* seed of that initialisation:
                                              rng = seed, then w_f[0][0..m-1],
@@ -222,6 +259,8 @@ typedef struct {
     double psi_prev[NASMC_NEURONS];   /* psi(S_bar(k-1)) */
     double e_p_prev[2];               /* PID: previous speed error */
     double theta_hat[6];              /* adaptive: theta estimate */
+    /* RLS covariance P_i of [W_fi, g_hat_i], symmetric */
+    double rls_cov[2][NASMC_RLS_PARAMS][NASMC_RLS_PARAMS];
     int clipped_prev[2]; /* u(k-1) was clipped on that channel */
     int have_prev;       /* step k-1 was a valid step */
     uint64_t steps;      /* valid steps taken */

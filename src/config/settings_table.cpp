@@ -54,6 +54,8 @@ const std::vector<Entry>& table() {
             [](nasmc_settings* s) -> void* { return &s->robust_enabled; }},
       real("robust.alpha0", 1, "m/s", "alpha_0 of (41)",
            [](nasmc_settings* s) { return &s->robust_alpha0; }),
+      real("robust.gain", 1, "-", "kappa_Delta: Delta of (46) scaled by it, (0, 1]",
+           [](nasmc_settings* s) { return &s->robust_gain; }),
       real("robust.max", 2, "m/s, rad/s", "cap on Delta_i",
            [](nasmc_settings* s) { return s->robust_max; }),
       real("adaptation.gamma_f", 1, "-", "gamma_1 of (28)",
@@ -64,6 +66,12 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return &s->gamma_delta; }),
       real("adaptation.g_init", 2, "-", "g_hat at start",
            [](nasmc_settings* s) { return s->g_init; }),
+      real("adaptation.rls_forgetting", 1, "-", "forgetting factor mu of the least squares law",
+           [](nasmc_settings* s) { return &s->rls_forgetting; }),
+      real("adaptation.rls_initial_covariance", 1, "-", "P(0) = p0 I",
+           [](nasmc_settings* s) { return &s->rls_initial_covariance; }),
+      real("adaptation.rls_max_trace", 1, "-", "cap on trace(P)",
+           [](nasmc_settings* s) { return &s->rls_max_trace; }),
       real("adaptation.weight_init_std", 1, "m/s", "std of the random W_f, W_delta",
            [](nasmc_settings* s) { return &s->weight_init_std; }),
       Entry{SettingInfo{"adaptation.seed", 1, "-", "seed of the initial weights"},
@@ -118,7 +126,7 @@ const Entry* find(const std::string& key) {
 
 const std::vector<std::string>& word_keys() {
   static const std::vector<std::string> keys = {
-      "controller", "adaptation.f_structure", "adaptation.signal", "oracle.robot", "adaptive.robot"};
+      "controller", "adaptation.f_structure", "adaptation.signal", "adaptation.law", "oracle.robot", "adaptive.robot"};
   return keys;
 }
 
@@ -291,6 +299,13 @@ void set_controller_word(nasmc_settings* s, const std::string& key,
     else
       throw ConfigError("'adaptation.signal' must be surface or prediction (got '" +
                         value + "')");
+  } else if (key == "adaptation.law") {
+    if (value == "rls")
+      s->adaptation_law = NASMC_LAW_RLS;
+    else if (value == "gradient")
+      s->adaptation_law = NASMC_LAW_GRADIENT;
+    else
+      throw ConfigError("'adaptation.law' must be rls or gradient (got '" + value + "')");
   } else if (key == "oracle.robot" || key == "adaptive.robot") {
     const nasmc_theta* th = robot_by_name(value);
     if (!th)

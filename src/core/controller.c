@@ -52,6 +52,62 @@ static int project_ball(double *w, int n, double bound)
     return 1;
 }
 
+static void rls_reset(double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS], double p0)
+{
+    int j, l;
+    for (j = 0; j < NASMC_RLS_PARAMS; ++j)
+        for (l = 0; l < NASMC_RLS_PARAMS; ++l) p[j][l] = j == l ? p0 : 0.0;
+}
+
+/* One exponentially weighted least squares step for channel i: regressor
+ * q = [phi(k-1), u_i(k-1)], parameters [W_fi, g_hat_i], a priori error
+ * err. P stays symmetric by construction (upper half computed, mirrored);
+ * a covariance that lost positivity or finiteness restarts from p0 I. */
+static void rls_update(const nasmc_settings *s,
+                       double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS],
+                       double *w_f, double *g_hat, const double *phi,
+                       double u, double err)
+{
+    double q[NASMC_RLS_PARAMS], pq[NASMC_RLS_PARAMS];
+    double den = s->rls_forgetting, trace = 0.0, inv;
+    int j, l;
+    for (j = 0; j < NASMC_NEURONS; ++j) q[j] = phi[j];
+    q[NASMC_NEURONS] = u;
+    for (j = 0; j < NASMC_RLS_PARAMS; ++j) {
+        pq[j] = 0.0;
+        for (l = 0; l < NASMC_RLS_PARAMS; ++l) pq[j] += p[j][l] * q[l];
+        den += q[j] * pq[j];
+    }
+    if (!(den >= s->rls_forgetting) || !isfinite(den)) {
+        rls_reset(p, s->rls_initial_covariance);
+        return;
+    }
+    inv = 1.0 / den;
+    for (j = 0; j < NASMC_NEURONS; ++j) w_f[j] += pq[j] * inv * err;
+    *g_hat += pq[NASMC_NEURONS] * inv * err;
+    for (j = 0; j < NASMC_RLS_PARAMS; ++j) {
+        for (l = j; l < NASMC_RLS_PARAMS; ++l) {
+            p[j][l] = (p[j][l] - pq[j] * pq[l] * inv) / s->rls_forgetting;
+            p[l][j] = p[j][l];
+        }
+        trace += p[j][j];
+    }
+    /* Exact arithmetic keeps the diagonal positive; rounding with extreme
+     * regressors may not. */
+    for (j = 0; j < NASMC_RLS_PARAMS; ++j)
+        if (!(p[j][j] > 0.0) || !isfinite(trace)) {
+            rls_reset(p, s->rls_initial_covariance);
+            return;
+        }
+    /* Without excitation P grows as mu^-k; the cap keeps the next
+     * excitation from making a dead-beat jump of the weights. */
+    if (trace > s->rls_max_trace) {
+        const double scale = s->rls_max_trace / trace;
+        for (j = 0; j < NASMC_RLS_PARAMS; ++j)
+            for (l = 0; l < NASMC_RLS_PARAMS; ++l) p[j][l] *= scale;
+    }
+}
+
 static void nasmc_cache_init(nasmc_controller *c)
 {
     const nasmc_settings *s = &c->settings;
@@ -109,6 +165,7 @@ void nasmc_controller_reset(nasmc_controller *c)
     }
     st->w_g[0] = s->g_init[0];
     st->w_g[1] = s->g_init[1];
+    for (i = 0; i < 2; ++i) rls_reset(st->rls_cov[i], s->rls_initial_covariance);
     for (i = 0; i < 6; ++i) st->theta_hat[i] = s->adaptive_theta_init.theta[i];
 }
 
@@ -169,14 +226,14 @@ static double switching(double s, double layer)
  * v1^2 - 4 v2 = 4|S|(2(|alpha T0 S| + alpha0) + |S|) >= 0, so the root is
  * real; Delta is kept in [0, robust_max] so u_Delta never pushes S away. */
 static double robust_delta(double s, double alpha, double t0, double alpha0,
-                           double cap)
+                           double gain, double cap)
 {
     const double as = fabs(alpha * t0 * s);
     const double v2 = (as + alpha0) * (as + alpha0);
     const double v1 = 2.0 * as + 2.0 * alpha0 + 2.0 * fabs(s);
     const double disc = v1 * v1 - 4.0 * v2;
     const double delta = 0.5 * (sqrt(disc > 0.0 ? disc : 0.0) - v2);
-    return nasmc_clamp(delta, 0.0, cap);
+    return nasmc_clamp(gain * delta, 0.0, cap);
 }
 
 void nasmc_law_sliding(nasmc_controller *c, const nasmc_step_context *ctx,
@@ -195,20 +252,27 @@ void nasmc_law_sliding(nasmc_controller *c, const nasmc_step_context *ctx,
     /* (6): S(k) = e(k) + lambda sum_{i<k} e(i) T0 */
     for (i = 0; i < 2; ++i) sv[i] = ctx->e[i] + s->lambda[i] * st->e_sum[i];
 
-    /* (28)-(30), practical form: the error of step k with the regressors
-     * of step k-1. */
+    /* Adaptation, practical form: the errors of step k with the
+     * regressors of step k-1 (controller.h, step 4). */
     if (learns && st->have_prev && !ctx->freeze) {
+        const int by_surface = s->adaptation_signal == NASMC_ADAPT_SURFACE;
         for (i = 0; i < 2; ++i) {
-            const double err = s->adaptation_signal == NASMC_ADAPT_PREDICTION
-                                   ? x[i] - st->x_pred[i]
-                                   : sv[i];
+            const double prediction_error = x[i] - st->x_pred[i];
+            const double err = by_surface ? sv[i] : prediction_error;
+            const int gradient_ok = !(by_surface && st->clipped_prev[i]);
             int j;
-            if (st->clipped_prev[i]) continue;
-            for (j = 0; j < NASMC_NEURONS; ++j) {
-                st->w_f[i][j] += s->gamma_f * err * st->phi_prev[j];
-                st->w_delta[i][j] += s->gamma_delta * err * st->psi_prev[j];
+            if (s->adaptation_law == NASMC_LAW_RLS)
+                rls_update(s, st->rls_cov[i], st->w_f[i], &st->w_g[i], st->phi_prev,
+                           st->u_prev[i], prediction_error);
+            else if (gradient_ok) {
+                for (j = 0; j < NASMC_NEURONS; ++j)
+                    st->w_f[i][j] += s->gamma_f * err * st->phi_prev[j];
+                st->w_g[i] += s->gamma_g * err * st->u_prev[i];
             }
-            st->w_g[i] += s->gamma_g * err * st->u_prev[i];
+            if (gradient_ok)
+                for (j = 0; j < NASMC_NEURONS; ++j)
+                    st->w_delta[i][j] += s->gamma_delta * err * st->psi_prev[j];
+            if (!gradient_ok && s->adaptation_law != NASMC_LAW_RLS) continue;
             if (project_ball(st->w_f[i], NASMC_NEURONS, s->bound_f) |
                 project_ball(st->w_delta[i], NASMC_NEURONS, s->bound_delta))
                 out->status |= NASMC_STATUS_WEIGHTS_PROJECTED;
@@ -261,8 +325,8 @@ void nasmc_law_sliding(nasmc_controller *c, const nasmc_step_context *ctx,
             delta_hat = dot(st->w_delta[i], psi, NASMC_NEURONS);
         }
         if (s->robust_enabled)
-            u_delta = -robust_delta(sv[i], s->alpha[i], s->t0,
-                                    s->robust_alpha0, s->robust_max[i]) * sw;
+            u_delta = -robust_delta(sv[i], s->alpha[i], s->t0, s->robust_alpha0,
+                                    s->robust_gain, s->robust_max[i]) * sw;
         /* (16) */
         v = -f_hat - delta_hat + ctx->x_ref_next[i] - c->cache.rho[i] * ctx->e[i] -
             s->alpha[i] * sv[i] * s->t0 - s->eta[i] * s->t0 * sw + u_delta;

@@ -7,17 +7,45 @@
 
 #include "nasmc/controller.h"
 
-static void default_rbf(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS])
+/* Tuned on the scenario matrix (bench/tracking), see config/nasmc.yaml. */
+#define ROBUST_GAIN 0.1
+#define RBF_F_WIDTH 3.0
+#define RLS_FORGETTING 0.96
+#define RLS_P0 27.0
+#define RLS_MAX_TRACE 1100.0
+
+/* Five centres along the diagonal of the scaled input space, one neuron
+ * per operating level from full reverse to full forward; wide enough
+ * (sigma 2) that neighbours overlap and phi never vanishes. */
+static void default_rbf_diagonal(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS])
 {
-    /* Five centres along the diagonal of the scaled input space, one
-     * neuron per operating level from full reverse to full forward; wide
-     * enough (sigma 2) that neighbours overlap and phi never vanishes. */
     static const double kLevel[NASMC_NEURONS] = {-1.0, -0.5, 0.0, 0.5, 1.0};
     int i, j;
     for (i = 0; i < NASMC_RBF_INPUTS; ++i) rbf->scale[i] = scale[i];
     for (j = 0; j < NASMC_NEURONS; ++j) {
         for (i = 0; i < NASMC_RBF_INPUTS; ++i) rbf->centre[j][i] = kLevel[j];
         rbf->width[j] = 2.0;
+    }
+}
+
+/* A centre at rest, then full forward and full reverse on the linear
+ * inputs (x1, x1(k-1), x1ref, u1) and on the angular ones: the linear and
+ * the angular speed move the features independently, so the fit can
+ * separate f1 (mostly in x1) from f2 (mostly in x2). On the diagonal they
+ * only move together, and the least squares residual on the lemniscate
+ * stays ~10x the noise. */
+static void default_rbf_star(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS],
+                             double width)
+{
+    int i, j;
+    for (i = 0; i < NASMC_RBF_INPUTS; ++i) rbf->scale[i] = scale[i];
+    for (j = 0; j < NASMC_NEURONS; ++j) {
+        for (i = 0; i < NASMC_RBF_INPUTS; ++i) {
+            const int angular = i % 2, want_angular = j >= 3;
+            const double level = (j % 2 == 1) ? -1.0 : 1.0;
+            rbf->centre[j][i] = (j > 0 && angular == want_angular) ? level : 0.0;
+        }
+        rbf->width[j] = width;
     }
 }
 
@@ -47,28 +75,33 @@ void nasmc_settings_default(nasmc_settings *s)
     s->max_accel[1] = 5.0;
 
     for (i = 0; i < 2; ++i) {
-        s->lambda[i] = 1.0;
-        s->alpha[i] = 2.0;
+        s->lambda[i] = 1.66;
+        s->alpha[i] = 4.0;
         s->eta[i] = 0.01;
         s->boundary_layer[i] = 0.0;
         s->robust_max[i] = 0.05;
     }
     s->robust_enabled = 1;
     s->robust_alpha0 = 0.001;
+    s->robust_gain = ROBUST_GAIN;
 
     s->f_structure = NASMC_F_INCREMENT;
     s->adaptation_signal = NASMC_ADAPT_SURFACE;
-    default_rbf(&s->rbf_f, kSpeedScale);
-    default_rbf(&s->rbf_delta, kSurfaceScale);
+    s->adaptation_law = NASMC_LAW_RLS;
+    default_rbf_star(&s->rbf_f, kSpeedScale, RBF_F_WIDTH);
+    default_rbf_diagonal(&s->rbf_delta, kSurfaceScale);
     s->gamma_f = 0.2;
     s->gamma_g = 0.5;
-    s->gamma_delta = 0.1;
+    s->gamma_delta = 1e-4;
     s->bound_f = 5.0;
     s->bound_delta = 1.0;
     s->g_min = 0.1;
     s->g_max = 2.0;
-    s->g_init[0] = 1.0;
-    s->g_init[1] = 1.0;
+    s->g_init[0] = 1.95;
+    s->g_init[1] = 1.95;
+    s->rls_forgetting = RLS_FORGETTING;
+    s->rls_initial_covariance = RLS_P0;
+    s->rls_max_trace = RLS_MAX_TRACE;
     s->weight_init_std = 0.01;
     s->seed = 1;
 
@@ -214,6 +247,22 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
     REQUIRE(s->adaptation_signal == NASMC_ADAPT_SURFACE ||
                 s->adaptation_signal == NASMC_ADAPT_PREDICTION,
             "adaptation.signal %d is unknown", (int)s->adaptation_signal);
+    REQUIRE(s->adaptation_law == NASMC_LAW_GRADIENT || s->adaptation_law == NASMC_LAW_RLS,
+            "adaptation.law %d is unknown", (int)s->adaptation_law);
+    REQUIRE(isfinite(s->robust_gain) && s->robust_gain > 0.0 && s->robust_gain <= 1.0,
+            "robust.gain must be in (0, 1] (got %g)", s->robust_gain);
+    /* mu < 0.5 forgets within two samples: no longer a fit. */
+    REQUIRE(in_range(s->rls_forgetting, 0.5, 1.0),
+            "adaptation.rls_forgetting must be in [0.5, 1] (got %g)", s->rls_forgetting);
+    REQUIRE(finite_positive(s->rls_initial_covariance) && s->rls_initial_covariance <= 1e6,
+            "adaptation.rls_initial_covariance must be in (0, 1e6] (got %g)",
+            s->rls_initial_covariance);
+    /* P(0) = p0 I must itself lie under the cap. */
+    REQUIRE(isfinite(s->rls_max_trace) &&
+                s->rls_max_trace >= NASMC_RLS_PARAMS * s->rls_initial_covariance &&
+                s->rls_max_trace <= 1e9,
+            "adaptation.rls_max_trace must be in [%d * rls_initial_covariance, 1e9] "
+            "(got %g)", NASMC_RLS_PARAMS, s->rls_max_trace);
     err = validate_rbf(&s->rbf_f, "rbf_f", info);
     if (err != NASMC_OK) return err;
     err = validate_rbf(&s->rbf_delta, "rbf_delta", info);

@@ -32,6 +32,8 @@ const GainField kGainFields[] = {
     {"adaptation.gamma_g", -1, &nasmc::NasmcGainsConfig::gamma_g},
     {"adaptation.gamma_delta", -1, &nasmc::NasmcGainsConfig::gamma_delta},
     {"robust.alpha0", -1, &nasmc::NasmcGainsConfig::robust_alpha0},
+    {"robust.gain", -1, &nasmc::NasmcGainsConfig::robust_gain},
+    {"adaptation.rls_forgetting", -1, &nasmc::NasmcGainsConfig::rls_forgetting},
     {"limits.max_speed", 0, &nasmc::NasmcGainsConfig::max_speed_linear},
     {"limits.max_speed", 1, &nasmc::NasmcGainsConfig::max_speed_angular},
     {"limits.max_accel", 0, &nasmc::NasmcGainsConfig::max_accel_linear},

@@ -22,16 +22,20 @@
 namespace {
 
 // A controller as the simulator names it: a type plus, for the NA-SMC, the
-// form of f_hat ("nasmc_plain" is (17) as printed).
+// form of f_hat ("nasmc_plain" is (17) as printed) or the learning law
+// ("nasmc_gradient" is (28)-(30) as printed, with gamma_3 = 0.1 and
+// g_hat(0) = 1 in place of the least squares law's 1e-4 and 1.95).
 struct Variant {
   std::string label;
   nasmc_controller_type type;
   bool plain_f;
+  bool gradient = false;
 };
 
 const std::vector<Variant>& variants() {
   static const std::vector<Variant> v = {
       {"nasmc", NASMC_NASMC, false},        {"nasmc_plain", NASMC_NASMC, true},
+      {"nasmc_gradient", NASMC_NASMC, false, true},
       {"smc", NASMC_SMC, false},            {"pid", NASMC_PID, false},
       {"kinematic", NASMC_KINEMATIC, false}, {"adaptive", NASMC_ADAPTIVE, false},
       {"oracle", NASMC_ORACLE, false}};
@@ -41,7 +45,8 @@ const std::vector<Variant>& variants() {
 void usage(std::ostream& os) {
   os << "usage: nasmc_sim --scenario FILE.yaml [--controller NAME|all] [--config FILE]\n"
         "                 [--csv OUT.csv] [--json] [--lcm [URL]] [--lcm-channel NAME]\n"
-        "  NAME: nasmc, nasmc_plain, smc, pid, kinematic, adaptive, oracle, or all\n"
+        "  NAME: nasmc, nasmc_plain, nasmc_gradient, smc, pid, kinematic, adaptive,\n"
+        "        oracle, or all\n"
         "  --config   controller settings (default: the package's config/nasmc.yaml)\n"
         "  --csv      every step of every controller run, one row per step\n"
         "  --json     one JSON object with the metrics instead of the table\n"
@@ -200,6 +205,11 @@ int main(int argc, char** argv) {
     for (const Variant& v : chosen) {
       nasmc_settings s = nasmc::settings_for_scenario(scenario, config_path, v.type);
       if (v.plain_f) s.f_structure = NASMC_F_PLAIN;
+      if (v.gradient) {
+        s.adaptation_law = NASMC_LAW_GRADIENT;
+        s.gamma_delta = 0.1;
+        s.g_init[0] = s.g_init[1] = 1.0;
+      }
       if (csv) csv->set_label(v.label);
       results.emplace_back(v.label, nasmc::run_closed_loop(
                                         scenario, s, observers.empty() ? nullptr : &observers));

@@ -30,6 +30,7 @@ void fill_telemetry_message(int64_t utime, int64_t sequence,
   m.sequence = sequence;
   m.mode = static_cast<int8_t>(controller.settings.type);
   m.f_structure = static_cast<int8_t>(controller.settings.f_structure);
+  m.adaptation_law = static_cast<int8_t>(controller.settings.adaptation_law);
   m.status = static_cast<int32_t>(output.status);
   m.controller_steps = static_cast<int64_t>(state.steps);
 

@@ -24,6 +24,7 @@ struct DistinctStep {
     auto next = [&v] { return v += 0.125; };
     controller.settings.type = NASMC_ADAPTIVE;
     controller.settings.f_structure = NASMC_F_PLAIN;
+    controller.settings.adaptation_law = NASMC_LAW_GRADIENT;
     controller.settings.a = 0.2;
     for (auto& row : controller.state.w_f)
       for (double& w : row) w = next();
@@ -60,6 +61,7 @@ TEST(TelemetryMessage, FillCopiesEveryFieldOfTheStep) {
   EXPECT_EQ(m.sequence, 17);
   EXPECT_EQ(m.mode, NASMC_ADAPTIVE);
   EXPECT_EQ(m.f_structure, NASMC_F_PLAIN);
+  EXPECT_EQ(m.adaptation_law, NASMC_LAW_GRADIENT);
   EXPECT_EQ(m.status, NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_G_CLAMPED);
   EXPECT_EQ(m.controller_steps, 4242);
   EXPECT_EQ(m.dropped, 3);
