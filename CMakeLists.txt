@@ -52,6 +52,19 @@ add_library(nasmc_core
 target_include_directories(nasmc_core PUBLIC include)
 target_compile_options(nasmc_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow
   -Wconversion -Wno-sign-conversion)
+# The step calls its own helpers (RBF, kinematic law, clamp) many times;
+# without this, -fPIC routes every such call through the PLT and forbids
+# inlining. No symbol of the core is meant to be interposed.
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-fno-semantic-interposition NASMC_HAVE_NO_INTERPOSITION)
+if(NASMC_HAVE_NO_INTERPOSITION)
+  target_compile_options(nasmc_core PRIVATE -fno-semantic-interposition)
+endif()
+# errno is never read: sqrt and friends may be inlined.
+check_c_compiler_flag(-fno-math-errno NASMC_HAVE_NO_MATH_ERRNO)
+if(NASMC_HAVE_NO_MATH_ERRNO)
+  target_compile_options(nasmc_core PRIVATE -fno-math-errno)
+endif()
 target_link_libraries(nasmc_core m)
 
 # Settings <-> YAML / key-value table, shared by the simulator and the node.

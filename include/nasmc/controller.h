@@ -270,6 +270,7 @@ typedef struct {
  * nothing it could have divided by once. */
 typedef struct {
     double rho[2]; /* lambda T0 - 1 (7) */
+    double inv_forgetting; /* 1 / rls_forgetting */
     double inv_scale[2][NASMC_RBF_INPUTS]; /* 1/scale of phi, psi */
     double inv_width2[2][NASMC_NEURONS];   /* 1/sigma^2 of phi, psi */
 } nasmc_cache;

@@ -45,9 +45,11 @@ static double dot(const double *a, const double *b, int n)
  * A row that overflowed has no direction left: it restarts from zero. */
 static int project_ball(double *w, int n, double bound)
 {
-    const double norm = sqrt(dot(w, w, n));
+    const double norm2 = dot(w, w, n);
+    double norm;
     int i;
-    if (norm <= bound) return 0;
+    if (norm2 <= bound * bound) return 0; /* the common case: no sqrt */
+    norm = sqrt(norm2);
     for (i = 0; i < n; ++i) w[i] = isfinite(norm) ? w[i] * (bound / norm) : 0.0;
     return 1;
 }
@@ -59,52 +61,63 @@ static void rls_reset(double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS], double p0)
         for (l = 0; l < NASMC_RLS_PARAMS; ++l) p[j][l] = j == l ? p0 : 0.0;
 }
 
-/* One exponentially weighted least squares step for channel i: regressor
- * q = [phi(k-1), u_i(k-1)], parameters [W_fi, g_hat_i], a priori error
- * err. P stays symmetric by construction (upper half computed, mirrored);
- * a covariance that lost positivity or finiteness restarts from p0 I. */
-static void rls_update(const nasmc_settings *s,
-                       double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS],
-                       double *w_f, double *g_hat, const double *phi,
-                       double u, double err)
+/* One exponentially weighted least squares step of both channels: channel
+ * i has the regressor q_i = [phi(k-1), u_i(k-1)], the parameters
+ * [W_fi, g_hat_i] and the a priori error err[i]. The channels are
+ * independent; they share the loops so that their arithmetic overlaps.
+ * pq_j pq_l is bitwise pq_l pq_j, so a symmetric P stays exactly
+ * symmetric. A covariance that lost positivity or finiteness restarts
+ * from p0 I. */
+static void rls_update(const nasmc_settings *s, double inv_forgetting,
+                       nasmc_state *st, const double err[2])
 {
-    double q[NASMC_RLS_PARAMS], pq[NASMC_RLS_PARAMS];
-    double den = s->rls_forgetting, trace = 0.0, inv;
-    int j, l;
-    for (j = 0; j < NASMC_NEURONS; ++j) q[j] = phi[j];
-    q[NASMC_NEURONS] = u;
-    for (j = 0; j < NASMC_RLS_PARAMS; ++j) {
-        pq[j] = 0.0;
-        for (l = 0; l < NASMC_RLS_PARAMS; ++l) pq[j] += p[j][l] * q[l];
-        den += q[j] * pq[j];
+    enum { P = NASMC_RLS_PARAMS, N = NASMC_NEURONS };
+    double q[2][P], pq[2][P], den[2], inv[2], trace[2] = {0.0, 0.0};
+    int i, j, l, positive[2] = {1, 1};
+    for (i = 0; i < 2; ++i) {
+        for (j = 0; j < N; ++j) q[i][j] = st->phi_prev[j];
+        q[i][N] = st->u_prev[i];
+        for (j = 0; j < P; ++j) pq[i][j] = 0.0;
+        den[i] = s->rls_forgetting;
     }
-    if (!(den >= s->rls_forgetting) || !isfinite(den)) {
-        rls_reset(p, s->rls_initial_covariance);
-        return;
+    /* P q summed over l in order; row l of P is its column l */
+    for (l = 0; l < P; ++l)
+        for (i = 0; i < 2; ++i)
+            for (j = 0; j < P; ++j) pq[i][j] += st->rls_cov[i][l][j] * q[i][l];
+    for (i = 0; i < 2; ++i) {
+        for (j = 0; j < P; ++j) den[i] += q[i][j] * pq[i][j];
+        inv[i] = 1.0 / den[i];
     }
-    inv = 1.0 / den;
-    for (j = 0; j < NASMC_NEURONS; ++j) w_f[j] += pq[j] * inv * err;
-    *g_hat += pq[NASMC_NEURONS] * inv * err;
-    for (j = 0; j < NASMC_RLS_PARAMS; ++j) {
-        for (l = j; l < NASMC_RLS_PARAMS; ++l) {
-            p[j][l] = (p[j][l] - pq[j] * pq[l] * inv) / s->rls_forgetting;
-            p[l][j] = p[j][l];
-        }
-        trace += p[j][j];
-    }
-    /* Exact arithmetic keeps the diagonal positive; rounding with extreme
-     * regressors may not. */
-    for (j = 0; j < NASMC_RLS_PARAMS; ++j)
-        if (!(p[j][j] > 0.0) || !isfinite(trace)) {
+    for (i = 0; i < 2; ++i) {
+        double(*p)[P] = st->rls_cov[i];
+        double gain_err;
+        if (!(den[i] >= s->rls_forgetting) || !isfinite(den[i])) {
             rls_reset(p, s->rls_initial_covariance);
-            return;
+            continue;
         }
-    /* Without excitation P grows as mu^-k; the cap keeps the next
-     * excitation from making a dead-beat jump of the weights. */
-    if (trace > s->rls_max_trace) {
-        const double scale = s->rls_max_trace / trace;
-        for (j = 0; j < NASMC_RLS_PARAMS; ++j)
-            for (l = 0; l < NASMC_RLS_PARAMS; ++l) p[j][l] *= scale;
+        gain_err = err[i] * inv[i];
+        for (j = 0; j < N; ++j) st->w_f[i][j] += pq[i][j] * gain_err;
+        st->w_g[i] += pq[i][N] * gain_err;
+        for (j = 0; j < P; ++j) {
+            const double a = pq[i][j];
+            for (l = 0; l < P; ++l)
+                p[j][l] = (p[j][l] - (a * pq[i][l]) * inv[i]) * inv_forgetting;
+            trace[i] += p[j][j];
+            /* exact arithmetic keeps the diagonal positive; rounding with
+             * extreme regressors may not */
+            positive[i] &= p[j][j] > 0.0;
+        }
+        if (!positive[i] || !isfinite(trace[i])) {
+            rls_reset(p, s->rls_initial_covariance);
+            continue;
+        }
+        /* Without excitation P grows as mu^-k; the cap keeps the next
+         * excitation from making a dead-beat jump of the weights. */
+        if (trace[i] > s->rls_max_trace) {
+            const double scale = s->rls_max_trace / trace[i];
+            for (j = 0; j < P; ++j)
+                for (l = 0; l < P; ++l) p[j][l] *= scale;
+        }
     }
 }
 
@@ -114,6 +127,7 @@ static void nasmc_cache_init(nasmc_controller *c)
     const nasmc_rbf *rbf[2] = {&s->rbf_f, &s->rbf_delta};
     int n, i;
     for (i = 0; i < 2; ++i) c->cache.rho[i] = s->lambda[i] * s->t0 - 1.0;
+    c->cache.inv_forgetting = 1.0 / s->rls_forgetting;
     for (n = 0; n < 2; ++n) {
         for (i = 0; i < NASMC_RBF_INPUTS; ++i)
             c->cache.inv_scale[n][i] = 1.0 / rbf[n]->scale[i];
@@ -256,15 +270,16 @@ void nasmc_law_sliding(nasmc_controller *c, const nasmc_step_context *ctx,
      * regressors of step k-1 (controller.h, step 4). */
     if (learns && st->have_prev && !ctx->freeze) {
         const int by_surface = s->adaptation_signal == NASMC_ADAPT_SURFACE;
+        const double prediction_error[2] = {x[0] - st->x_pred[0], x[1] - st->x_pred[1]};
+        if (s->adaptation_law == NASMC_LAW_RLS)
+            rls_update(s, c->cache.inv_forgetting, st, prediction_error);
         for (i = 0; i < 2; ++i) {
-            const double prediction_error = x[i] - st->x_pred[i];
-            const double err = by_surface ? sv[i] : prediction_error;
+            const double err = by_surface ? sv[i] : prediction_error[i];
             const int gradient_ok = !(by_surface && st->clipped_prev[i]);
             int j;
-            if (s->adaptation_law == NASMC_LAW_RLS)
-                rls_update(s, st->rls_cov[i], st->w_f[i], &st->w_g[i], st->phi_prev,
-                           st->u_prev[i], prediction_error);
-            else if (gradient_ok) {
+            if (s->adaptation_law == NASMC_LAW_RLS) {
+                /* fitted above */
+            } else if (gradient_ok) {
                 for (j = 0; j < NASMC_NEURONS; ++j)
                     st->w_f[i][j] += s->gamma_f * err * st->phi_prev[j];
                 st->w_g[i] += s->gamma_g * err * st->u_prev[i];

@@ -5,6 +5,18 @@
 
 #include "internal.h"
 
+/* tanh(x) = expm1(2x) / (expm1(2x) + 2): one libm call instead of tanh's
+ * own, which calls expm1 too. Exact limits +-1; beyond |x| = 20 tanh is 1
+ * to double precision, and expm1 would overflow past |x| ~ 355. */
+static double fast_tanh(double x)
+{
+    double t;
+    if (x > 20.0) return 1.0;
+    if (x < -20.0) return -1.0;
+    t = expm1(2.0 * x);
+    return t / (t + 2.0);
+}
+
 void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p,
                                 const double point[3], double c, double s,
                                 const double ref_now[2],
@@ -17,7 +29,7 @@ void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p,
         const double b = p->saturation[i];
         err[i] = ref_now[i] - point[i];
         /* reference increment plus saturated feedback, per sample */
-        v[i] = ref_next[i] - ref_now[i] + b * tanh(p->gain[i] * err[i] / b);
+        v[i] = ref_next[i] - ref_now[i] + b * fast_tanh(p->gain[i] * err[i] / b);
     }
     /* (T0 J)^-1 with J^-1 = [c, s; -s/a, c/a] */
     x_ref[0] = (c * v[0] + s * v[1]) / p->t0;
