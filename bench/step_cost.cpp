@@ -1,6 +1,7 @@
 // Cost of one controller step: wall time per step (median, p99, max over
 // at least 10^6 steps) for every controller, and the same NA-SMC step in
-// the plain Eigen implementation of the tests, in one run.
+// the plain Eigen implementation of the tests, in one run, interleaved in
+// rounds so that load from other tenants falls on every subject alike.
 //   step_cost [--steps N] [--json FILE]
 //   step_cost --callgrind CONTROLLER --steps N   (for instruction counts)
 #include <algorithm>
@@ -58,18 +59,17 @@ double timer_overhead_ns() {
   return ns[ns.size() / 2];
 }
 
+// Times `steps` calls of step(input), appending the samples to ns.
 template <typename Step>
-Stats time_steps(const std::vector<nasmc_input>& inputs, std::size_t steps,
-                 double overhead, Step step) {
-  std::vector<double> ns(steps);
-  for (std::size_t k = 0; k < steps; ++k) {
+void time_steps(const std::vector<nasmc_input>& inputs, std::size_t first,
+                std::size_t steps, double overhead, Step step, std::vector<double>* ns) {
+  for (std::size_t k = first; k < first + steps; ++k) {
     const nasmc_input& in = inputs[k % inputs.size()];
     const auto a = Clock::now();
     step(in);
     const auto b = Clock::now();
-    ns[k] = std::max(0.0, std::chrono::duration<double, std::nano>(b - a).count() - overhead);
+    ns->push_back(std::max(0.0, std::chrono::duration<double, std::nano>(b - a).count() - overhead));
   }
-  return summarize(ns);
 }
 
 nasmc_settings settings_of(nasmc_controller_type type) {
@@ -125,17 +125,38 @@ int main(int argc, char** argv) {
   std::string json = "{\"steps\": " + std::to_string(steps) +
                      ", \"timer_overhead_ns\": " + std::to_string(overhead) +
                      ", \"controllers\": {";
+  // Every subject runs in each of kRounds rounds, in turn, so that a burst
+  // of load from the shared machine falls on all of them alike and the
+  // ratios of medians stay meaningful.
+  constexpr std::size_t kRounds = 20;
+  const std::size_t eigen_steps = std::min<std::size_t>(steps, 200000);
+  std::vector<nasmc_controller> ctl(NASMC_CONTROLLER_TYPE_COUNT);
+  std::vector<std::vector<double>> samples(NASMC_CONTROLLER_TYPE_COUNT + 1);
+  for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t) {
+    const nasmc_settings s = settings_of(static_cast<nasmc_controller_type>(t));
+    nasmc_controller_init(&ctl[t], &s, nullptr);
+    samples[t].reserve(steps);
+  }
+  // The plain Eigen NA-SMC of the tests: dynamic-size matrices, same law.
+  const nasmc_settings s_eigen = settings_of(NASMC_NASMC);
+  nasmc_ref::NasmcReference ref(s_eigen, nasmc_ref::NasmcReference::initial_state(s_eigen));
+  samples[NASMC_CONTROLLER_TYPE_COUNT].reserve(eigen_steps);
+  nasmc_output out;
+  for (std::size_t r = 0; r < kRounds; ++r) {
+    const std::size_t n = steps / kRounds, first = r * n;
+    for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t)
+      time_steps(inputs, first, n, overhead, [&](const nasmc_input& in) {
+        nasmc_controller_step(&ctl[t], &in, &out);
+        g_sink = out.u[0];
+      }, &samples[t]);
+    time_steps(inputs, r * (eigen_steps / kRounds), eigen_steps / kRounds, overhead,
+               [&](const nasmc_input& in) { g_sink = ref.step(in).u[0]; },
+               &samples[NASMC_CONTROLLER_TYPE_COUNT]);
+  }
   Stats nasmc_stats{};
   for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t) {
     const auto type = static_cast<nasmc_controller_type>(t);
-    const nasmc_settings s = settings_of(type);
-    nasmc_controller c;
-    nasmc_controller_init(&c, &s, nullptr);
-    nasmc_output out;
-    const Stats st = time_steps(inputs, steps, overhead, [&](const nasmc_input& in) {
-      nasmc_controller_step(&c, &in, &out);
-      g_sink = out.u[0];
-    });
+    const Stats st = summarize(samples[t]);
     if (type == NASMC_NASMC) nasmc_stats = st;
     std::printf("%-12s %10.1f %10.1f %10.1f %10.1f %12.2f\n", nasmc_controller_type_name(type),
                 st.median_ns, st.p99_ns, st.max_ns, st.mean_ns, st.p99_ns / st.median_ns);
@@ -147,13 +168,7 @@ int main(int argc, char** argv) {
                   st.max_ns, st.mean_ns);
     json += buf;
   }
-  // The plain Eigen NA-SMC of the tests: dynamic-size matrices, same law.
-  const nasmc_settings s = settings_of(NASMC_NASMC);
-  nasmc_ref::NasmcReference ref(s, nasmc_ref::NasmcReference::initial_state(s));
-  const std::size_t eigen_steps = std::min<std::size_t>(steps, 200000);
-  const Stats eg = time_steps(inputs, eigen_steps, overhead, [&](const nasmc_input& in) {
-    g_sink = ref.step(in).u[0];
-  });
+  const Stats eg = summarize(samples[NASMC_CONTROLLER_TYPE_COUNT]);
   std::printf("%-12s %10.1f %10.1f %10.1f %10.1f %12.2f   (%zu steps)\n", "nasmc_eigen",
               eg.median_ns, eg.p99_ns, eg.max_ns, eg.mean_ns, eg.p99_ns / eg.median_ns,
               eigen_steps);
