@@ -18,8 +18,8 @@ limits:                    # applied to x_ref and to the command u
 
 sliding:                   # surface (6)-(7) and reaching law (11)
   lambda: [1.66, 1.66]     # lambda_i [1/s], integral weight of S; rho = lambda T0 - 1
-  alpha: [4.0, 4.0]        # alpha_i [1/s] of A, alpha T0 <= 1; with the robust term
-                           # S(k+1) ~ (1 - alpha T0 - kappa sqrt(1 + 2 alpha T0)) S(k) = 0.47 S(k) here
+  alpha: [3.5, 3.5]        # alpha_i [1/s] of A, alpha T0 <= 1; with the robust term
+                           # S(k+1) ~ (1 - alpha T0 - kappa sqrt(1 + 2 alpha T0)) S(k) = 0.52 S(k) here
   eta: [0.01, 0.01]        # eta_i [m/s^2, rad/s^2]: eta T0 sign(S) term
   boundary_layer: [0.0, 0.0] # [m/s, rad/s]; 0 = sign(S) as in the paper, > 0 = S/phi saturated
 
@@ -59,7 +59,10 @@ projection:                # compact set chi_W of Sec. 4.3
 # psi over S_bar = [S(k), S(k-1), x_ref(k+1), u(k-1)]; inputs are divided
 # by `scale`, then compared with 5 centres (rows of 8) of width sigma_j.
 rbf_f:
-  scale: [0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 0.75, 1.745] # [m/s, rad/s, ...]
+  scale: [0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 22.5, 52.35] # [m/s, rad/s, ...]: speed ranges;
+                           # u(k-1) on 30x its range, so phi hardly moves with the command and the fit
+                           # gives the response to it to g_hat (with u(k-1) on its range, g_hat and f_hat
+                           # trade for each other, and under a command delay g_hat ends 25 % low)
   centres:                 # scaled units: rest, then full reverse/forward on the linear inputs and on
                            # the angular ones, so linear and angular motion move phi independently
     - [ 0.0,  0.0,  0.0,  0.0,  0.0,  0.0,  0.0,  0.0]

@@ -62,6 +62,8 @@ std::vector<EdgeCase> refused_cases() {
        "robust: {max: [0, 0.05]}", "robust.max"},
       {"robust_alpha0_negative", [](nasmc_settings* s) { s->robust_alpha0 = -0.001; },
        "robust: {alpha0: -0.001}", "robust.alpha0"},
+      {"bound_f_subnormal_square", [](nasmc_settings* s) { s->bound_f = 1e-159; },
+       "projection: {bound_f: 1.0e-159}", "projection.bound_f"},
       {"robust_gain_zero", [](nasmc_settings* s) { s->robust_gain = 0.0; },
        "robust: {gain: 0}", "robust.gain"},
       {"robust_gain_above_one", [](nasmc_settings* s) { s->robust_gain = 1.5; },

@@ -52,8 +52,11 @@ static void default_rbf_star(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS
 void nasmc_settings_default(nasmc_settings *s)
 {
     const nasmc_theta *nominal = nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+    /* u(k-1) enters phi on a scale 30 times its range: it stays an input
+     * of (14), but phi hardly moves with it, so that the fit gives the
+     * response to the command to g_hat (see config/nasmc.yaml). */
     static const double kSpeedScale[NASMC_RBF_INPUTS] = {
-        0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 0.75, 1.745};
+        0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 22.5, 52.35};
     static const double kSurfaceScale[NASMC_RBF_INPUTS] = {
         0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745};
     int i;
@@ -76,7 +79,7 @@ void nasmc_settings_default(nasmc_settings *s)
 
     for (i = 0; i < 2; ++i) {
         s->lambda[i] = 1.66;
-        s->alpha[i] = 4.0;
+        s->alpha[i] = 3.5;
         s->eta[i] = 0.01;
         s->boundary_layer[i] = 0.0;
         s->robust_max[i] = 0.05;
@@ -273,10 +276,12 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
             "adaptation.gamma_g must be in [0, 100] (got %g)", s->gamma_g);
     REQUIRE(in_range(s->gamma_delta, 0.0, 100.0),
             "adaptation.gamma_delta must be in [0, 100] (got %g)", s->gamma_delta);
-    REQUIRE(finite_positive(s->bound_f) && s->bound_f <= 1e3,
-            "projection.bound_f must be in (0, 1e3] (got %g)", s->bound_f);
-    REQUIRE(finite_positive(s->bound_delta) && s->bound_delta <= 1e3,
-            "projection.bound_delta must be in (0, 1e3] (got %g)", s->bound_delta);
+    /* Below 1e-6 m/s a bound means no network at all, and its square
+     * (the projection compares squared norms) would lose precision. */
+    REQUIRE(in_range(s->bound_f, 1e-6, 1e3),
+            "projection.bound_f must be in [1e-6, 1e3] (got %g)", s->bound_f);
+    REQUIRE(in_range(s->bound_delta, 1e-6, 1e3),
+            "projection.bound_delta must be in [1e-6, 1e3] (got %g)", s->bound_delta);
     REQUIRE(finite_nonneg(s->weight_init_std),
             "adaptation.weight_init_std must be finite and >= 0 (got %g)", s->weight_init_std);
     for (i = 0; i < 6; ++i) {

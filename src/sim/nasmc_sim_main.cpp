@@ -246,12 +246,12 @@ int main(int argc, char** argv) {
       std::printf("scenario %s: %.0f s at T0 = %.3f s, metrics after %.0f s\n",
                   scenario.name.c_str(), scenario.duration, scenario.sample_time,
                   scenario.settle_time);
-      std::printf("%-12s %12s %12s %12s %12s %10s %10s %8s\n", "controller",
+      std::printf("%-15s %12s %12s %12s %12s %10s %10s %8s\n", "controller",
                   "rms_all_mm", "rms_settl_mm", "max_settl_mm", "final_mm", "iae_m_s",
                   "tv_u", "nonfin");
       for (const auto& r : results) {
         const nasmc::Metrics& m = r.second;
-        std::printf("%-12s %12.2f %12.2f %12.2f %12.2f %10.4f %10.2f %8ld\n",
+        std::printf("%-15s %12.2f %12.2f %12.2f %12.2f %10.4f %10.2f %8ld\n",
                     r.first.c_str(), 1e3 * m.rms_position_error_m,
                     1e3 * m.rms_position_error_after_settle_m,
                     1e3 * m.max_position_error_after_settle_m,
