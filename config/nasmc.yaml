@@ -46,11 +46,15 @@ adaptation:                # (17)-(19), (28)-(30)
   rls_forgetting: 0.96     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10; follows load changes
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
+  leakage: 1.0e-5          # sigma in [0, 0.1]: Wf, Wdelta *= 1 - sigma after each update. The wide
+                           # Gaussians are nearly collinear, so noise walks the weights along combinations
+                           # that leave f_hat unchanged; this stops the walk (test_soak, 10^7 steps)
   weight_init_std: 0.01    # std of the seeded random initial Wf, Wdelta [m/s]
   seed: 1                  # seed of that initialisation
 
 projection:                # compact set chi_W of Sec. 4.3
-  bound_f: 5.0             # sigma_f: ||Wf_i|| <= bound_f [m/s]
+  bound_f: 50.0            # sigma_f: ||Wf_i|| <= bound_f [m/s]; the fit of near-collinear features uses
+                           # weights up to ~17 of opposite signs (f_hat itself stays small): 5 biased it
   bound_delta: 1.0         # sigma_delta: ||Wdelta_i|| <= bound_delta [m/s]
   g_min: 0.1               # g_hat_i >= g_min > 0 keeps the sign of g and u bounded
   g_max: 2.0               # g_hat_i <= g_max

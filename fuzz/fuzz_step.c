@@ -21,7 +21,7 @@ static double *real_field(nasmc_settings *s, unsigned idx)
         &s->t0, &s->a, &s->robust_alpha0, &s->gamma_f, &s->gamma_g,
         &s->gamma_delta, &s->bound_f, &s->bound_delta, &s->g_min, &s->g_max,
         &s->weight_init_std, &s->robust_gain, &s->rls_forgetting,
-        &s->rls_initial_covariance, &s->rls_max_trace};
+        &s->rls_initial_covariance, &s->rls_max_trace, &s->leakage};
     double *const pairs[] = {
         s->kinematic.gain, s->kinematic.saturation, s->max_speed, s->max_accel,
         s->lambda, s->alpha, s->eta, s->boundary_layer, s->robust_max, s->g_init,

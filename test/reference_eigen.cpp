@@ -320,7 +320,11 @@ const Output& NasmcReference::step(const nasmc_input& in) {
           w_f_.row(i) += st_.gamma_f * err * phi_prev_.transpose();
           w_g_(i) += st_.gamma_g * err * u_prev_(i);
         }
-        if (gradient_ok) w_delta_.row(i) += st_.gamma_delta * err * psi_prev_.transpose();
+        // sigma-modification: W <- (1 - sigma) W + dW
+        w_f_.row(i) *= 1.0 - st_.leakage;
+        if (gradient_ok)
+          w_delta_.row(i) = (1.0 - st_.leakage) * w_delta_.row(i) +
+                            st_.gamma_delta * err * psi_prev_.transpose();
         const double nf = w_f_.row(i).norm();
         if (nf > st_.bound_f) {
           w_f_.row(i) *= st_.bound_f / nf;

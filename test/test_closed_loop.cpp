@@ -191,6 +191,9 @@ TEST(ClosedLoop, NominalCircleBoundaryLayerTakesSurfaceToZero) {
   sc.duration = 200.0;
   nasmc_settings s = nasmc::settings_for_scenario(sc, "", NASMC_NASMC);
   s.boundary_layer[0] = s.boundary_layer[1] = 0.01;
+  // The leakage trades exact convergence for bounded weights: it holds S
+  // near 2.5e-3 here. Without it S goes to zero.
+  s.leakage = 0.0;
   Recorder rec;
   nasmc::run_closed_loop(sc, s, &rec);
   double s_late = 0;

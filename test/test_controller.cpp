@@ -495,8 +495,9 @@ TEST(ControllerStep, LeastSquaresStepMatchesHandArithmetic) {
     const double r = in.speed[i] - x_pred[i];
     const double q2 = qq + u_prev[i] * u_prev[i];
     const double k = 2.0 / (0.9 + 2.0 * q2);
+    // the fit, then the leakage (1 - sigma)
     for (int j = 0; j < NASMC_NEURONS; ++j)
-      EXPECT_NEAR(c.state.w_f[i][j], k * phi[j] * r, 1e-15) << i << " " << j;
+      EXPECT_NEAR(c.state.w_f[i][j], k * phi[j] * r * (1.0 - s.leakage), 1e-15) << i << " " << j;
     EXPECT_NEAR(c.state.w_g[i], s.g_init[i] + k * u_prev[i] * r, 1e-15) << i;
     for (int j = 0; j < NASMC_RLS_PARAMS; ++j) {
       const double qj = j < NASMC_NEURONS ? phi[j] : u_prev[i];
@@ -1074,8 +1075,9 @@ TEST(ControllerStep, NominalModelDrivesSToZeroAndLyapunovDecreases) {
   constexpr int kSteps = 3000;
   nasmc_settings s = default_settings(NASMC_NASMC);
   // The Lyapunov argument (31)-(48) is the gradient law's, with the
-  // printed reaching law.
+  // printed reaching law and no leakage.
   s.adaptation_law = NASMC_LAW_GRADIENT;
+  s.leakage = 0.0;
   s.gamma_delta = 0.1;
   s.g_init[0] = s.g_init[1] = 1.0;
   s.alpha[0] = s.alpha[1] = 2.0;

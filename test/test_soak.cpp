@@ -96,7 +96,8 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
   double worst_error = 0.0, worst_returned = 0.0, worst_s = 0.0, worst_sum = 0.0;
   long worst_error_step = 0, worst_returned_period = 0, nonfinite = 0, rejected = 0;
   double tail_sum2 = 0.0;  // squared errors of the current period's last 20 s
-  long burst_periods = 0;
+  long burst_periods = 0, asymmetric = 0;
+  double worst_trace = 0.0, min_cov_diag = 1e300;
   Decile dec[kDeciles];
 
   const auto start = std::chrono::steady_clock::now();
@@ -142,6 +143,18 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
         return;
       }
       worst_sum = std::max(worst_sum, std::fabs(c.state.e_sum[i]));
+      // the least squares covariance: symmetric, positive diagonal, capped
+      if (k % 16 == 0) {
+        double trace = 0.0;
+        for (int j = 0; j < NASMC_RLS_PARAMS; ++j) {
+          const double pjj = c.state.rls_cov[i][j][j];
+          trace += pjj;
+          min_cov_diag = std::min(min_cov_diag, pjj);
+          for (int l = 0; l < NASMC_RLS_PARAMS; ++l)
+            if (c.state.rls_cov[i][j][l] != c.state.rls_cov[i][l][j]) ++asymmetric;
+        }
+        worst_trace = std::max(worst_trace, trace);
+      }
     }
 
     const double error =
@@ -179,6 +192,9 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
   std::printf("soak: worst |S_i| %.4f, worst |sum e T0| %.4f, non-finite commands %ld, "
               "rejected inputs %ld\n",
               worst_s, worst_sum, nonfinite, rejected);
+  std::printf("soak: least squares covariance: largest trace %.1f (cap %.1f), smallest "
+              "diagonal entry %.3g, asymmetric entries %ld\n",
+              worst_trace, s.rls_max_trace, min_cov_diag, asymmetric);
   for (long t = 0; t < kDeciles; ++t)
     std::printf("soak: tenth %ld: RMS error %.1f mm, mean S (%+.2e, %+.2e), max |S| "
                 "(%.3f, %.3f), max ||W_f,i|| %.3f, max ||W_delta,i|| %.3f\n",
@@ -192,6 +208,9 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
 
   EXPECT_EQ(nonfinite, 0);
   EXPECT_EQ(rejected, 0);
+  EXPECT_LE(worst_trace, s.rls_max_trace * (1 + 1e-12));
+  EXPECT_GT(min_cov_diag, 0.0);
+  EXPECT_EQ(asymmetric, 0);
   EXPECT_LE(worst_error, kMaxError);
   EXPECT_LE(worst_returned, kReturnedRms) << "period " << worst_returned_period;
   EXPECT_LE(burst_periods, (kSteps / kLoadPeriod) / 100) << "more than 1 % of the periods";

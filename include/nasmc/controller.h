@@ -41,6 +41,10 @@
  *                            law (not in the paper; see step 4)
  *   rls_initial_covariance,  P_i(0) = p0 I and the cap on trace(P_i)
  *   rls_max_trace
+ *   leakage                  sigma of the sigma-modification (not in the
+ *                            paper): W_f, W_delta shrink by 1 - sigma per
+ *                            update, so directions nothing excites do not
+ *                            drift
  *   out.u_delta              u_Delta = -Delta sign(S) (16),(46)
  *   out.u                    u(k) (16), the speed command [m/s, rad/s]
  *   out.f_hat, g_hat,        f_hat (17), g_hat (18), delta_hat (19)
@@ -73,7 +77,13 @@
  *     Gaussian features it learns f and g slowly and trades one for the
  *     other; least squares decorrelates them and needs no step size. The
  *     Lyapunov argument (31)-(48) covers the gradient law only.
- *     Then projection onto chi_W. A gradient update driven by S skips a
+ *     Then W_fi, W_deltai *= 1 - leakage, and projection onto chi_W.
+ *     The five wide Gaussians are nearly collinear over the operating
+ *     range, so the fit needs large weights of opposite signs, and noise
+ *     walks the weights along the combinations that leave f_hat unchanged;
+ *     the leakage stops that walk (10^7-step soak) and moves f_hat by
+ *     sigma |W^T phi| per step, far below the fit's own corrections.
+ *     A gradient update driven by S skips a
  *     channel whose command was clipped at k-1 (the law did not get the
  *     command it asked for); updates driven by r do not, since x_hat used
  *     the command as sent. No update after a rejected input or when the
@@ -223,6 +233,8 @@ typedef struct {
     double rls_forgetting;         /* forgetting factor mu, in [0.5, 1] */
     double rls_initial_covariance; /* P_i(0) = p0 I, > 0 */
     double rls_max_trace;          /* trace(P_i) capped here, > 0 */
+    double leakage;                /* sigma in [0, 0.1]: W_f, W_delta *= 1 - sigma
+                                      after each update */
     double weight_init_std;               /* random W_f, W_delta at start */
     uint64_t seed;                        /* seed of that initialisation:
                                              rng = seed, then w_f[0][0..m-1],

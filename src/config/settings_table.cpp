@@ -72,6 +72,8 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return &s->rls_initial_covariance; }),
       real("adaptation.rls_max_trace", 1, "-", "cap on trace(P)",
            [](nasmc_settings* s) { return &s->rls_max_trace; }),
+      real("adaptation.leakage", 1, "-", "sigma: W_f, W_delta shrink by 1 - sigma per update",
+           [](nasmc_settings* s) { return &s->leakage; }),
       real("adaptation.weight_init_std", 1, "m/s", "std of the random W_f, W_delta",
            [](nasmc_settings* s) { return &s->weight_init_std; }),
       Entry{SettingInfo{"adaptation.seed", 1, "-", "seed of the initial weights"},

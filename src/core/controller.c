@@ -284,10 +284,13 @@ void nasmc_law_sliding(nasmc_controller *c, const nasmc_step_context *ctx,
                     st->w_f[i][j] += s->gamma_f * err * st->phi_prev[j];
                 st->w_g[i] += s->gamma_g * err * st->u_prev[i];
             }
+            if (!gradient_ok && s->adaptation_law != NASMC_LAW_RLS) continue;
+            /* the leakage is part of each update: W <- (1 - sigma) W + dW */
+            for (j = 0; j < NASMC_NEURONS; ++j) st->w_f[i][j] *= 1.0 - s->leakage;
             if (gradient_ok)
                 for (j = 0; j < NASMC_NEURONS; ++j)
-                    st->w_delta[i][j] += s->gamma_delta * err * st->psi_prev[j];
-            if (!gradient_ok && s->adaptation_law != NASMC_LAW_RLS) continue;
+                    st->w_delta[i][j] = (1.0 - s->leakage) * st->w_delta[i][j] +
+                                        s->gamma_delta * err * st->psi_prev[j];
             if (project_ball(st->w_f[i], NASMC_NEURONS, s->bound_f) |
                 project_ball(st->w_delta[i], NASMC_NEURONS, s->bound_delta))
                 out->status |= NASMC_STATUS_WEIGHTS_PROJECTED;

@@ -13,6 +13,7 @@
 #define RLS_FORGETTING 0.96
 #define RLS_P0 27.0
 #define RLS_MAX_TRACE 1100.0
+#define LEAKAGE 1e-5
 
 /* Five centres along the diagonal of the scaled input space, one neuron
  * per operating level from full reverse to full forward; wide enough
@@ -96,7 +97,7 @@ void nasmc_settings_default(nasmc_settings *s)
     s->gamma_f = 0.2;
     s->gamma_g = 0.5;
     s->gamma_delta = 1e-4;
-    s->bound_f = 5.0;
+    s->bound_f = 50.0;
     s->bound_delta = 1.0;
     s->g_min = 0.1;
     s->g_max = 2.0;
@@ -105,6 +106,7 @@ void nasmc_settings_default(nasmc_settings *s)
     s->rls_forgetting = RLS_FORGETTING;
     s->rls_initial_covariance = RLS_P0;
     s->rls_max_trace = RLS_MAX_TRACE;
+    s->leakage = LEAKAGE;
     s->weight_init_std = 0.01;
     s->seed = 1;
 
@@ -255,6 +257,8 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
     REQUIRE(isfinite(s->robust_gain) && s->robust_gain > 0.0 && s->robust_gain <= 1.0,
             "robust.gain must be in (0, 1] (got %g)", s->robust_gain);
     /* mu < 0.5 forgets within two samples: no longer a fit. */
+    REQUIRE(in_range(s->leakage, 0.0, 0.1),
+            "adaptation.leakage must be in [0, 0.1] (got %g)", s->leakage);
     REQUIRE(in_range(s->rls_forgetting, 0.5, 1.0),
             "adaptation.rls_forgetting must be in [0.5, 1] (got %g)", s->rls_forgetting);
     REQUIRE(finite_positive(s->rls_initial_covariance) && s->rls_initial_covariance <= 1e6,
