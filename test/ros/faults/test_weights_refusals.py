@@ -139,9 +139,10 @@ class WeightsRefusals(unittest.TestCase):
                             'g_hat outside [g_min, g_max]')
 
     def test_weights_outside_the_projection_set(self):
-        # Trained under projection.bound_f = 50; this node has 5.
-        w_f = [10.0] * 10
-        self.assert_refused(self.write('bound50.txt', weights_text(w_f=w_f)),
+        # Rows of norm 67, as trained under projection.bound_f = 100; this
+        # node has 50.
+        w_f = [30.0] * 10
+        self.assert_refused(self.write('bound100.txt', weights_text(w_f=w_f)),
                             'outside the projection bound')
 
 
