@@ -66,7 +66,7 @@ rbf_f:
   scale: [0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 22.5, 52.35] # [m/s, rad/s, ...]: speed ranges;
                            # u(k-1) on 30x its range, so phi hardly moves with the command and the fit
                            # gives the response to it to g_hat (with u(k-1) on its range, g_hat and f_hat
-                           # trade for each other, and under a command delay g_hat ends 25 % low)
+                           # trade for each other, and under a command delay g_hat ends 17-26 % low)
   centres:                 # scaled units: rest, then full reverse/forward on the linear inputs and on
                            # the angular ones, so linear and angular motion move phi independently
     - [ 0.0,  0.0,  0.0,  0.0,  0.0,  0.0,  0.0,  0.0]
