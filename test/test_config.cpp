@@ -174,4 +174,103 @@ metrics: {settle_time: 5}
   EXPECT_EQ(sc.settle_time, 5);
 }
 
+TEST(Scenario, TrajectoryKeyOfAnotherTypeIsRefusedByName) {
+  const auto err_of_text = [](const std::string& text) {
+    return error_of([&] { nasmc::parse_scenario(YAML::Load(text), "sc.yaml"); });
+  };
+  const std::string center = err_of_text("trajectory: {type: square, center: [1, 1]}");
+  EXPECT_NE(center.find("trajectory.center"), std::string::npos) << center;
+  EXPECT_NE(center.find("square"), std::string::npos) << center;
+  EXPECT_NE(center.find("sc.yaml"), std::string::npos) << center;
+  // the default type is the pentagon
+  EXPECT_NE(err_of_text("trajectory: {radius: 2}").find("trajectory.radius"), std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: circle, size: 2}").find("trajectory.size"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: waypoints, speed: 0.2, points: [[0, 0, 0]]}")
+                .find("trajectory.speed"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: lemniscate, heading: 1}").find("trajectory.heading"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: lemniscate, speed: 0.2, period: 60}").find("period"),
+            std::string::npos);
+  // a misspelt key is still named as unknown
+  EXPECT_NE(err_of_text("trajectory: {type: circle, radus: 2}").find("trajectory.radus"),
+            std::string::npos);
+  // every key a type uses is accepted
+  EXPECT_EQ(err_of_text("trajectory: {type: square, size: 1, speed: 0.2, start: [0, 0], "
+                        "heading: 0}"),
+            "");
+  EXPECT_EQ(err_of_text("trajectory: {type: circle, radius: 1, speed: 0.2, center: [0, 1]}"), "");
+  EXPECT_EQ(err_of_text("trajectory: {type: lemniscate, size: 1, period: 60, center: [0, 0]}"),
+            "");
+}
+
+TEST(Scenario, PathFasterThanTheLimitsIsRefusedWithValueAndLimit) {
+  const auto err_of_text = [](const std::string& text) {
+    return error_of([&] { nasmc::parse_scenario(YAML::Load(text), "sc.yaml"); });
+  };
+  const std::string fast = err_of_text("trajectory: {type: pentagon, speed: 5}");
+  EXPECT_NE(fast.find("trajectory.speed 5 m/s"), std::string::npos) << fast;
+  EXPECT_NE(fast.find("0.75 m/s"), std::string::npos) << fast;
+  EXPECT_NE(fast.find("plant.max_speed"), std::string::npos) << fast;
+  // the plant's own limit
+  const std::string plant =
+      err_of_text("trajectory: {type: square, speed: 0.4}\nplant: {max_speed: [0.3, 1.745]}");
+  EXPECT_NE(plant.find("0.3 m/s"), std::string::npos) << plant;
+  // the controller's limit
+  const std::string controller = err_of_text(
+      "trajectory: {type: square, speed: 0.4}\ncontroller: {limits: {max_speed: [0.35, 1.745]}}");
+  EXPECT_NE(controller.find("limits.max_speed"), std::string::npos) << controller;
+  EXPECT_NE(controller.find("0.35 m/s"), std::string::npos) << controller;
+  // a tight circle turns too fast: 0.5 m/s on 0.25 m is 2 rad/s
+  const std::string circle = err_of_text("trajectory: {type: circle, radius: 0.25, speed: 0.5}");
+  EXPECT_NE(circle.find("2 rad/s"), std::string::npos) << circle;
+  EXPECT_NE(circle.find("1.745 rad/s"), std::string::npos) << circle;
+  // a quick figure eight: peak sqrt(2) size w = 1.41 * 2 * 2 pi / 10 = 1.78 m/s
+  const std::string eight = err_of_text("trajectory: {type: lemniscate, size: 2, period: 10}");
+  EXPECT_NE(eight.find("peak path speed 1.777 m/s"), std::string::npos) << eight;
+  // a waypoint leg of 1 m in 1 s
+  const std::string leg =
+      err_of_text("trajectory: {type: waypoints, points: [[0, 0, 0], [10, 1, 0], [11, 2, 0]]}");
+  EXPECT_NE(leg.find("trajectory.points[2]"), std::string::npos) << leg;
+  EXPECT_NE(leg.find("1 m/s"), std::string::npos) << leg;
+}
+
+TEST(Scenario, TrajectorySpeedProblemIsEmptyWithinTheLimits) {
+  const double limits[2] = {0.75, 1.745};
+  nasmc_trajectory t;
+  nasmc_trajectory_default(&t);
+  EXPECT_EQ(nasmc::trajectory_speed_problem(t, limits), "");
+  t.speed = 0.75;  // exactly at the limit
+  EXPECT_EQ(nasmc::trajectory_speed_problem(t, limits), "");
+  t.speed = 0.76;
+  EXPECT_NE(nasmc::trajectory_speed_problem(t, limits), "");
+  t.type = NASMC_TRAJ_LEMNISCATE;
+  t.size = 1.5;
+  t.period = 60;
+  EXPECT_EQ(nasmc::trajectory_speed_problem(t, limits), "");
+  // the heading rate of the lemniscate peaks at about 3 w at the lobes'
+  // sides: w = 0.6 rad/s passes the speed test (size 0.1 m) but not this one
+  t.size = 0.1;
+  t.period = 2 * M_PI / 0.6;
+  EXPECT_NE(nasmc::trajectory_speed_problem(t, limits).find("heading rate"), std::string::npos)
+      << nasmc::trajectory_speed_problem(t, limits);
+}
+
+TEST(Scenario, WrittenScenarioReadsBackTheSameNumbers) {
+  const nasmc::Scenario sc = nasmc::load_scenario(config_file("scenarios/pentagon_disturbed.yaml"));
+  const std::string text = nasmc::scenario_to_yaml(sc, "a \"quoted\" description");
+  const nasmc::Scenario back = nasmc::parse_scenario(YAML::Load(text), "written");
+  EXPECT_EQ(nasmc::scenario_to_yaml(back, "a \"quoted\" description"), text);
+  EXPECT_EQ(back.plant.load_changes[0].theta_scale[0], 1.5);
+  EXPECT_EQ(back.plant.slip_std, sc.plant.slip_std);
+  EXPECT_EQ(back.seed, sc.seed);
+  EXPECT_EQ(std::memcmp(&back.trajectory, &sc.trajectory, sizeof(sc.trajectory)), 0);
+  // a lemniscate given by its speed is written by its period
+  const nasmc::Scenario eight = nasmc::load_scenario(config_file("scenarios/lemniscate.yaml"));
+  const nasmc::Scenario eight_back =
+      nasmc::parse_scenario(YAML::Load(nasmc::scenario_to_yaml(eight, "")), "written");
+  EXPECT_EQ(eight_back.trajectory.period, eight.trajectory.period);
+}
+
 }  // namespace

@@ -91,9 +91,32 @@ Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const YAML::Node& root, const std::string& where);
 
 // Reads a trajectory mapping (the scenario's `trajectory:`), also used by
-// the node's parameters.
+// the node's parameters. Keys of other types are ignored here (the node
+// merges its defaults with a launch argument's type); scenarios refuse them
+// with check_trajectory_keys.
 nasmc_trajectory parse_trajectory(const YAML::Node& node,
                                   const std::string& where);
+
+// Refuses, like a misspelt key, a trajectory key that the mapping's type
+// does not use (`center` on a square, `radius` on a pentagon, both `speed`
+// and `period` on a lemniscate); the error names the key and lists the
+// type's keys. Throws ConfigError.
+void check_trajectory_keys(const YAML::Node& node, const std::string& where);
+
+// Why the robot cannot follow the trajectory within max_speed
+// [m/s, rad/s], or "" when it can: a path speed (polygon, circle, a
+// waypoint segment, the lemniscate's peak) above max_speed[0], or the
+// heading rate of a circle or lemniscate above max_speed[1]. Polygon
+// corners turn in no time at any speed and are not counted. The message
+// names the value and the limit.
+std::string trajectory_speed_problem(const nasmc_trajectory& trajectory,
+                                     const double max_speed[2]);
+
+// The scenario as YAML that load_scenario reads back to the same numbers
+// (shortest decimal that parses back exactly); `description` goes in as
+// the description. Robots known by name are written by name.
+std::string scenario_to_yaml(const Scenario& scenario,
+                             const std::string& description);
 
 }  // namespace nasmc
 

@@ -1,6 +1,11 @@
 // Scenario files: the true robot, its disturbances, the trajectory and the
 // metrics window. Every key is checked; an unknown one is an error.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -145,6 +150,215 @@ nasmc_trajectory parse_trajectory(const YAML::Node& node,
 
 namespace {
 
+// The keys each trajectory type reads; the others would be silently unused.
+const std::map<nasmc_trajectory_type, std::set<std::string>>& keys_by_type() {
+  static const std::map<nasmc_trajectory_type, std::set<std::string>> keys = {
+      {NASMC_TRAJ_PENTAGON, {"type", "size", "speed", "start", "heading"}},
+      {NASMC_TRAJ_SQUARE, {"type", "size", "speed", "start", "heading"}},
+      {NASMC_TRAJ_CIRCLE, {"type", "radius", "speed", "center"}},
+      {NASMC_TRAJ_LEMNISCATE, {"type", "size", "speed", "period", "center"}},
+      {NASMC_TRAJ_WAYPOINTS, {"type", "points"}}};
+  return keys;
+}
+
+std::string join(const std::set<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// Shortest decimal that parses back to exactly v, so a written scenario
+// reruns bit for bit; no exponent in the range people write by hand.
+std::string exact_number(double v) {
+  const bool plain = v == 0 || (std::fabs(v) >= 1e-4 && std::fabs(v) < 1e15);
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+    if (plain && std::strchr(buf, 'e')) continue;
+    if (std::strtod(buf, nullptr) == v) return buf;
+  }
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+std::string exact_list(const double* v, int n) {
+  std::string out = "[";
+  for (int i = 0; i < n; ++i) out += (i ? ", " : "") + exact_number(v[i]);
+  return out + "]";
+}
+
+// Largest |heading rate| of the Gerono lemniscate over one period, per
+// unit of w = 2 pi / period. With th = w t the velocity is
+// s w (cos th, cos 2th) and the heading rate
+// w (sin th cos 2th - 2 cos th sin 2th) / (cos^2 th + cos^2 2th): it does
+// not depend on the size.
+double lemniscate_peak_turn_per_w() {
+  static const double peak = [] {
+    double best = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const double th = 2.0 * M_PI * i / n;
+      const double num = std::sin(th) * std::cos(2 * th) - 2 * std::cos(th) * std::sin(2 * th);
+      const double den = std::cos(th) * std::cos(th) + std::cos(2 * th) * std::cos(2 * th);
+      best = std::max(best, std::fabs(num / den));
+    }
+    return best;
+  }();
+  return peak;
+}
+
+}  // namespace
+
+void check_trajectory_keys(const YAML::Node& node, const std::string& where) {
+  if (!node || !node.IsMap()) return;  // parse_trajectory names the shape
+  nasmc_trajectory_type type = NASMC_TRAJ_PENTAGON;
+  if (node["type"] && node["type"].IsScalar()) {
+    type = nasmc_trajectory_type_from_name(node["type"].Scalar().c_str());
+    if (type == NASMC_TRAJ_TYPE_COUNT) return;  // parse_trajectory names it
+  }
+  const std::set<std::string>& used = keys_by_type().at(type);
+  const std::string type_name = nasmc_trajectory_type_name(type);
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string key = kv.first.Scalar();
+    if (!used.count(key))
+      throw ConfigError(where + ": key 'trajectory." + key + "' does not apply to type " +
+                        type_name + " (its keys: " + join(used) + ")");
+  }
+  if (type == NASMC_TRAJ_LEMNISCATE && node["speed"] && node["period"])
+    throw ConfigError(where + ": 'trajectory.speed' and 'trajectory.period' both set the "
+                      "lemniscate's period: give one of them");
+}
+
+std::string trajectory_speed_problem(const nasmc_trajectory& t, const double max_speed[2]) {
+  // a relative margin so that a path exactly at the limit passes
+  const auto above = [](double value, double limit) { return value > limit * (1.0 + 1e-9); };
+  const std::string lin_limit = "the linear speed limit " + short_number(max_speed[0]) + " m/s";
+  const std::string ang_limit =
+      "the angular speed limit " + short_number(max_speed[1]) + " rad/s";
+  switch (t.type) {
+    case NASMC_TRAJ_PENTAGON:
+    case NASMC_TRAJ_SQUARE:
+      if (above(t.speed, max_speed[0]))
+        return "trajectory.speed " + short_number(t.speed) + " m/s is above " + lin_limit;
+      return "";
+    case NASMC_TRAJ_CIRCLE:
+      if (above(t.speed, max_speed[0]))
+        return "trajectory.speed " + short_number(t.speed) + " m/s is above " + lin_limit;
+      if (above(t.speed / t.radius, max_speed[1]))
+        return "the circle turns at speed/radius = " + short_number(t.speed / t.radius) +
+               " rad/s (trajectory.speed " + short_number(t.speed) + " m/s, radius " +
+               short_number(t.radius) + " m), above " + ang_limit;
+      return "";
+    case NASMC_TRAJ_LEMNISCATE: {
+      const double w = 2.0 * M_PI / t.period;
+      const double peak_speed = std::sqrt(2.0) * t.size * w;  // at the crossing
+      const double peak_turn = lemniscate_peak_turn_per_w() * w;
+      const std::string shape = " (size " + short_number(t.size) + " m, period " +
+                                short_number(t.period) + " s)";
+      if (above(peak_speed, max_speed[0]))
+        return "the lemniscate's peak path speed " + short_number(peak_speed) + " m/s" +
+               shape + " is above " + lin_limit;
+      if (above(peak_turn, max_speed[1]))
+        return "the lemniscate's peak heading rate " + short_number(peak_turn) + " rad/s" +
+               shape + " is above " + ang_limit;
+      return "";
+    }
+    case NASMC_TRAJ_WAYPOINTS:
+      for (int i = 1; i < t.waypoint_count; ++i) {
+        const double speed =
+            std::hypot(t.waypoint[i][0] - t.waypoint[i - 1][0],
+                       t.waypoint[i][1] - t.waypoint[i - 1][1]) /
+            (t.waypoint_time[i] - t.waypoint_time[i - 1]);
+        if (above(speed, max_speed[0]))
+          return "trajectory.points[" + std::to_string(i) + "] is reached at " +
+                 short_number(speed) + " m/s from the point before, above " + lin_limit;
+      }
+      return "";
+    default:
+      return "";
+  }
+}
+
+std::string scenario_to_yaml(const Scenario& sc, const std::string& description) {
+  std::ostringstream y;
+  YAML::Emitter text;
+  text << YAML::DoubleQuoted << description;
+  y << "description: " << text.c_str() << "\n"
+    << "duration: " << exact_number(sc.duration) << "\n"
+    << "sample_time: " << exact_number(sc.sample_time) << "\n"
+    << "seed: " << sc.seed << "\n"
+    << "initial_pose: " << exact_list(sc.plant.initial_pose, 3) << "\n";
+  const nasmc_trajectory& t = sc.trajectory;
+  y << "trajectory:\n  type: " << nasmc_trajectory_type_name(t.type) << "\n";
+  switch (t.type) {
+    case NASMC_TRAJ_PENTAGON:
+    case NASMC_TRAJ_SQUARE:
+      y << "  size: " << exact_number(t.size) << "\n  speed: " << exact_number(t.speed)
+        << "\n  start: " << exact_list(t.start, 2) << "\n  heading: " << exact_number(t.heading)
+        << "\n";
+      break;
+    case NASMC_TRAJ_CIRCLE:
+      y << "  radius: " << exact_number(t.radius) << "\n  speed: " << exact_number(t.speed)
+        << "\n  center: " << exact_list(t.center, 2) << "\n";
+      break;
+    case NASMC_TRAJ_LEMNISCATE:
+      y << "  size: " << exact_number(t.size) << "\n  period: " << exact_number(t.period)
+        << "\n  center: " << exact_list(t.center, 2) << "\n";
+      break;
+    case NASMC_TRAJ_WAYPOINTS:
+      y << "  points:\n";
+      for (int i = 0; i < t.waypoint_count; ++i) {
+        const double p[3] = {t.waypoint_time[i], t.waypoint[i][0], t.waypoint[i][1]};
+        y << "    - " << exact_list(p, 3) << "\n";
+      }
+      break;
+    default:
+      break;
+  }
+  const nasmc_plant_settings& p = sc.plant;
+  y << "plant:\n";
+  const char* robot = nullptr;
+  for (int r = 0; r < NASMC_ROBOT_COUNT; ++r) {
+    const nasmc_theta* th = nasmc_robot_theta(static_cast<nasmc_robot_id>(r));
+    bool same = true;
+    for (int i = 0; i < 6; ++i) same = same && th->theta[i] == p.theta.theta[i];
+    if (same) robot = nasmc_robot_name(static_cast<nasmc_robot_id>(r));
+  }
+  if (robot) y << "  robot: " << robot << "\n";
+  else y << "  theta: " << exact_list(p.theta.theta, 6) << "\n";
+  y << "  a: " << exact_number(p.a) << "\n"
+    << "  max_speed: " << exact_list(p.max_speed, 2) << "\n"
+    << "  max_accel: " << exact_list(p.max_accel, 2) << "\n"
+    << "  delay_steps: " << p.delay_steps << "\n"
+    << "  slip_std: " << exact_number(p.slip_std) << "\n"
+    << "  speed_noise_std: " << exact_list(p.speed_noise_std, 2) << "\n"
+    << "  speed_bias: " << exact_list(p.speed_bias, 2) << "\n"
+    << "  odometry_noise_std: " << exact_list(p.odometry_noise_std, 3) << "\n";
+  if (p.load_change_count > 0) {
+    y << "  load_changes:\n";
+    for (int i = 0; i < p.load_change_count; ++i)
+      y << "    - {time: " << exact_number(p.load_changes[i].time)
+        << ", theta_scale: " << exact_list(p.load_changes[i].theta_scale, 6) << "}\n";
+  }
+  y << "metrics:\n  settle_time: " << exact_number(sc.settle_time) << "\n";
+  if (sc.controller && !sc.controller.IsNull()) {
+    YAML::Emitter section;
+    section.SetDoublePrecision(17);
+    section << YAML::Flow << sc.controller;
+    y << "controller: " << section.c_str() << "\n";
+  }
+  return y.str();
+}
+
+namespace {
+
 Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where) {
   Scenario sc;
   nasmc_plant_settings_default(&sc.plant);
@@ -167,6 +381,7 @@ Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where
   }
   if (root["initial_pose"])
     numbers(root["initial_pose"], "initial_pose", where, 3, false, sc.plant.initial_pose);
+  check_trajectory_keys(root["trajectory"], where);
   sc.trajectory = parse_trajectory(root["trajectory"], where);
 
   nasmc_plant_settings& p = sc.plant;
@@ -241,6 +456,8 @@ Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where
   }
   require(sc.settle_time >= 0.0 && sc.settle_time < sc.duration, where,
           "metrics.settle_time", "must be in [0, duration)");
+  nasmc_settings probe;  // the controller this scenario would run, at defaults
+  nasmc_settings_default(&probe);
   if (root["controller"]) {
     sc.controller = root["controller"];
     // One clock for plant and controller: T0 is the scenario's.
@@ -248,11 +465,16 @@ Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where
       throw ConfigError(where + ": 'controller.sample_time' cannot differ from the plant's; "
                         "set 'sample_time' at the top of the scenario");
     // Check it now so a typo fails at load time, not mid-run.
-    nasmc_settings probe;
-    nasmc_settings_default(&probe);
     apply_controller_yaml(sc.controller, &probe, where + " (controller)");
     validate_or_throw(probe, where + " (controller)");
   }
+  // A path faster than the robot or the controller may go measures the
+  // clamp, not the controller: refuse it.
+  std::string problem = trajectory_speed_problem(sc.trajectory, p.max_speed);
+  if (!problem.empty()) throw ConfigError(where + ": " + problem + " (plant.max_speed)");
+  problem = trajectory_speed_problem(sc.trajectory, probe.max_speed);
+  if (!problem.empty())
+    throw ConfigError(where + ": " + problem + " (controller limits.max_speed)");
   return sc;
 }
 
