@@ -12,7 +12,10 @@ add_library(nasmc_node_support
   src/node/param_conversion.cpp
   src/node/reference_path.cpp
   src/node/sim_watchdog.cpp
-  src/node/gain_reconfigure.cpp)
+  src/node/sim_firmware.cpp
+  src/node/gain_reconfigure.cpp
+  src/node/drive_limits.cpp
+  src/node/reference_clock.cpp)
 target_include_directories(nasmc_node_support PUBLIC
   src/node include ${catkin_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   ${YAML_CPP_INCLUDE_DIR})
@@ -62,6 +65,9 @@ if(CATKIN_ENABLE_TESTING)
     test/ros/test_reference_path.cpp
     test/ros/test_param_conversion.cpp
     test/ros/test_gain_reconfigure.cpp
+    test/ros/test_drive_limits.cpp
+    test/ros/test_reference_clock.cpp
+    test/ros/test_sim_firmware.cpp
     test/ros/node_support_main.cpp)
   target_link_libraries(test_node_support nasmc_node_support)
   target_compile_definitions(test_node_support PRIVATE

@@ -1,0 +1,32 @@
+#include "sim_firmware.hpp"
+
+#include <cmath>
+
+namespace nasmc_node {
+
+double firmware_rate(double applied, double target, double accel, double decel) {
+  const bool slowing = applied * target < 0 || std::fabs(target) < std::fabs(applied);
+  return slowing ? decel : accel;
+}
+
+void plant_command_leaving(const nasmc_plant& p, const double command[2],
+                           double out[2]) {
+  const int n = p.settings.delay_steps + 1;
+  for (int i = 0; i < 2; ++i) {
+    // The plant writes the new command at queue_head and takes the slot
+    // after it, the oldest; with no delay that is the new command.
+    const double c = n == 1 ? command[i] : p.queue[(p.queue_head + 1) % n][i];
+    out[i] = std::isfinite(c) ? c : 0.0;
+  }
+}
+
+void apply_firmware_rates(const FirmwareLimits& limits, const double command[2],
+                          nasmc_plant* p) {
+  double leaving[2];
+  plant_command_leaving(*p, command, leaving);
+  for (int i = 0; i < 2; ++i)
+    p->settings.max_accel[i] = firmware_rate(p->applied[i], leaving[i],
+                                             limits.accel[i], limits.decel[i]);
+}
+
+}  // namespace nasmc_node

@@ -1,0 +1,34 @@
+// The simulated robot's firmware acceleration limits. A Pioneer's firmware
+// has one rate for speeding up and another for slowing down on each
+// channel (RosAria's trans_accel / trans_decel, rot_accel / rot_decel); the
+// plant (nasmc/plant.h) has one rate per channel, so before each sample the
+// simulator picks the rate that fits the command about to reach the motors.
+#ifndef NASMC_NODE_SIM_FIRMWARE_HPP
+#define NASMC_NODE_SIM_FIRMWARE_HPP
+
+#include "nasmc/plant.h"
+
+namespace nasmc_node {
+
+struct FirmwareLimits {
+  double accel[2] = {1.0, 5.0};  // [m/s^2, rad/s^2], > 0
+  double decel[2] = {1.0, 5.0};
+};
+
+// The rate that moves the speed from `applied` towards `target`: decel when
+// the speed's magnitude shrinks or its sign flips, accel otherwise.
+double firmware_rate(double applied, double target, double accel, double decel);
+
+// The command nasmc_plant_step(p, command) takes out of its delay line this
+// sample (command itself without delay; a non-finite one counts as 0, as
+// the plant does).
+void plant_command_leaving(const nasmc_plant& p, const double command[2],
+                           double out[2]);
+
+// Sets p's per-channel rate for the coming nasmc_plant_step(p, command).
+void apply_firmware_rates(const FirmwareLimits& limits, const double command[2],
+                          nasmc_plant* p);
+
+}  // namespace nasmc_node
+
+#endif
