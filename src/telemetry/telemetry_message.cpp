@@ -62,6 +62,11 @@ void fill_telemetry_message(int64_t utime, int64_t sequence,
   m.weight_norm[0] = output.weight_norm_f;
   m.weight_norm[1] = output.weight_norm_g;
   m.weight_norm[2] = output.weight_norm_delta;
+  copy_array(m.max_accel, controller.settings.max_accel);
+  copy_array(m.accel_limit, output.accel_limit);
+  m.delay_steps = static_cast<int32_t>(output.delay_steps);
+  m.reference_rate = output.reference_rate;
+  m.reference_lag = output.reference_lag;
   m.step_time = step_time_s;
   m.dropped = dropped;
 }

@@ -23,6 +23,9 @@ public class DecodeTelemetry {
         System.out.println("controller_steps " + m.controller_steps);
         System.out.println("dropped " + m.dropped);
         System.out.println("step_time " + m.step_time);
+        System.out.println("delay_steps " + m.delay_steps);
+        System.out.println("reference_rate " + m.reference_rate);
+        System.out.println("reference_lag " + m.reference_lag);
         pair("pose", m.pose);
         pair("x", m.x);
         pair("x_ref", m.x_ref);
@@ -30,6 +33,8 @@ public class DecodeTelemetry {
         pair("u", m.u);
         pair("u_delta", m.u_delta);
         pair("Wg", m.Wg);
+        pair("max_accel", m.max_accel);
+        pair("accel_limit", m.accel_limit);
         for (int i = 0; i < 2; i++) {
             pair("Wf" + i + "_", m.Wf[i]);
             pair("Wdelta" + i + "_", m.Wdelta[i]);

@@ -85,6 +85,11 @@ TEST(TelemetryClosedLoop, SubscriberGetsEveryStepWithTheCoreState) {
     expect_pair_eq(m.g_hat, s.output.g_hat, "g_hat", k);
     expect_pair_eq(m.delta_hat, s.output.delta_hat, "delta_hat", k);
     expect_pair_eq(m.Wg, state.w_g, "Wg", k);
+    expect_pair_eq(m.accel_limit, s.output.accel_limit, "accel_limit", k);
+    expect_pair_eq(m.max_accel, s.controller.settings.max_accel, "max_accel", k);
+    EXPECT_EQ(m.delay_steps, s.output.delay_steps) << k;
+    EXPECT_EQ(m.reference_rate, s.output.reference_rate) << k;
+    EXPECT_EQ(m.reference_lag, s.output.reference_lag) << k;
     EXPECT_EQ(0, std::memcmp(m.Wf, state.w_f, sizeof m.Wf)) << "Wf at " << k;
     EXPECT_EQ(0, std::memcmp(m.Wdelta, state.w_delta, sizeof m.Wdelta))
         << "Wdelta at " << k;

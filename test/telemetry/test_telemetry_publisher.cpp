@@ -48,6 +48,13 @@ struct DistinctStep {
     output.weight_norm_f = next();
     output.weight_norm_g = next();
     output.weight_norm_delta = next();
+    controller.settings.max_accel[0] = next();
+    controller.settings.max_accel[1] = next();
+    output.accel_limit[0] = next();
+    output.accel_limit[1] = next();
+    output.delay_steps = 3;
+    output.reference_rate = next();
+    output.reference_lag = next();
     output.status = NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_G_CLAMPED;
   }
 };
@@ -94,6 +101,13 @@ TEST(TelemetryMessage, FillCopiesEveryFieldOfTheStep) {
   EXPECT_EQ(m.weight_norm[0], step.output.weight_norm_f);
   EXPECT_EQ(m.weight_norm[1], step.output.weight_norm_g);
   EXPECT_EQ(m.weight_norm[2], step.output.weight_norm_delta);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(m.max_accel[i], step.controller.settings.max_accel[i]);
+    EXPECT_EQ(m.accel_limit[i], step.output.accel_limit[i]);
+  }
+  EXPECT_EQ(m.delay_steps, 3);
+  EXPECT_EQ(m.reference_rate, step.output.reference_rate);
+  EXPECT_EQ(m.reference_lag, step.output.reference_lag);
 }
 
 TEST(TelemetryMessage, EncodingRoundTripsBitForBit) {

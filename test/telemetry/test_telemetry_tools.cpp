@@ -119,6 +119,9 @@ TEST(TelemetryJava, JarClassesDecodeACapturedMessageWithTheSameFingerprint) {
     EXPECT_EQ(std::strtod(fields[name].c_str(), nullptr), value) << name;
   };
   same("step_time", m.step_time);
+  EXPECT_EQ(fields["delay_steps"], std::to_string(m.delay_steps));
+  same("reference_rate", m.reference_rate);
+  same("reference_lag", m.reference_lag);
   for (int i = 0; i < 3; ++i) same("pose" + std::to_string(i), m.pose[i]);
   for (int i = 0; i < 2; ++i) {
     const std::string n = std::to_string(i);
@@ -128,6 +131,8 @@ TEST(TelemetryJava, JarClassesDecodeACapturedMessageWithTheSameFingerprint) {
     same("u" + n, m.u[i]);
     same("u_delta" + n, m.u_delta[i]);
     same("Wg" + n, m.Wg[i]);
+    same("max_accel" + n, m.max_accel[i]);
+    same("accel_limit" + n, m.accel_limit[i]);
     for (int j = 0; j < NASMC_NEURONS; ++j) {
       same("Wf" + n + "_" + std::to_string(j), m.Wf[i][j]);
       same("Wdelta" + n + "_" + std::to_string(j), m.Wdelta[i][j]);
