@@ -47,6 +47,8 @@ target_include_directories(pioneer_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(pioneer_sim_node nasmc_node_support nasmc_config
   nasmc_core ${catkin_LIBRARIES})
 target_compile_options(pioneer_sim_node PRIVATE ${NASMC_NODE_WARNINGS})
+# pioneer_sim.hpp includes the generated PioneerSimConfig.h.
+add_dependencies(pioneer_sim_node ${PROJECT_NAME}_gencfg)
 
 install(TARGETS nasmc_node_support
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -84,6 +86,7 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/${rostest_file}.test DEPENDENCIES test_ros_tracking)
   endforeach()
   add_rostest(test/ros/node_lifecycle.test DEPENDENCIES nasmc_node)
+  add_rostest(test/ros/sim_firmware_limits.test DEPENDENCIES pioneer_sim_node)
 
   # Fault injection and the LCM security test (test/ros/faults/): each test
   # starts, kills and restarts the nodes itself and owns or follows a fast

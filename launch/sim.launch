@@ -10,6 +10,11 @@
   fast:=true sets /use_sim_time and lets the simulator publish /clock,
   real_time_factor times faster than real time. Only one simulator in a
   graph may own /clock (clock_master); the others follow it.
+
+  The simulator offers its firmware's acceleration limits as RosAria does
+  (RosAria/parameter_descriptions dflt, RosAria/set_parameters);
+  firmware_max_accel:="[0.3, 1.745]" (and firmware_max_decel) replace the
+  scenario's plant.max_accel.
 -->
 <launch>
   <arg name="ns" default="/"/>
@@ -29,6 +34,9 @@
   <!-- LCM telemetry and lcm-logger, as in nasmc.launch. -->
   <arg name="telemetry" default="false"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <!-- [m/s^2, rad/s^2] as a YAML list; "" = the scenario's plant.max_accel. -->
+  <arg name="firmware_max_accel" default=""/>
+  <arg name="firmware_max_decel" default=""/>
   <arg name="frame_prefix" default="$(eval '' if ns == '/' else ns.strip('/') + '/')"/>
 
   <param if="$(arg fast)" name="/use_sim_time" value="true"/>
@@ -43,6 +51,10 @@
       <param name="real_time_factor" value="$(arg real_time_factor)"/>
       <param name="odom_frame" value="$(arg frame_prefix)odom"/>
       <param name="base_frame" value="$(arg frame_prefix)base_link"/>
+      <rosparam if="$(eval firmware_max_accel != '')" param="max_accel"
+                subst_value="true">$(arg firmware_max_accel)</rosparam>
+      <rosparam if="$(eval firmware_max_decel != '')" param="max_decel"
+                subst_value="true">$(arg firmware_max_decel)</rosparam>
     </node>
 
     <node pkg="robot_state_publisher" type="robot_state_publisher"

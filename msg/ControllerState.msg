@@ -21,7 +21,11 @@ uint8 odometry_fault
 
 string controller            # nasmc_controller_type_name of the dynamic controller
 uint64 step                  # control steps taken since start or ~reset
-float64 trajectory_time      # reference time law [s]; advances only while running
+float64 trajectory_time      # reference clock tau [s]: r_ref is evaluated there. Advances only
+                             # while running, by reference_rate T0 per step
+float64 reference_rate       # governor: tau advanced by reference_rate T0 after this step
+                             # (1 with the governor off; 0 when no step was taken)
+float64 reference_lag        # governor: how far tau is behind time [s], >= 0
 float64 odometry_age         # now - stamp of the odometry used [s]
 
 float64[2] reference         # r_ref(k) [m]
@@ -40,6 +44,14 @@ float64 weight_norm_f        # Frobenius norms of W_f, W_g, W_delta
 float64 weight_norm_g
 float64 weight_norm_delta
 
+# Limits. max_accel is what the node applies (the tighter of its own
+# setting, the URDF and the driver: ~limits says which); accel_limit is
+# what the core uses, lower where it saw the robot accelerate more slowly.
+float64[2] max_speed         # [m/s, rad/s]
+float64[2] max_accel         # [m/s^2, rad/s^2]
+float64[2] accel_limit       # [m/s^2, rad/s^2]
+int32 delay_steps            # command delay in effect [samples], fixed or estimated
+
 # status: NASMC_STATUS_* bits of the core (nasmc/controller.h).
 uint32 STATUS_INPUT_REJECTED = 1
 uint32 STATUS_SPEED_LIMITED = 2
@@ -48,4 +60,7 @@ uint32 STATUS_WEIGHTS_PROJECTED = 8
 uint32 STATUS_G_CLAMPED = 16
 uint32 STATUS_ADAPTATION_FROZEN = 32
 uint32 STATUS_REF_LIMITED = 64
+uint32 STATUS_OUTPUT_GUARDED = 128
+uint32 STATUS_LIMIT_OBSERVED = 256    # accel_limit lowered below max_accel
+uint32 STATUS_GOVERNOR_ACTIVE = 512   # the reference clock runs slow or catches up
 uint32 status

@@ -55,6 +55,13 @@ void PioneerSim::init() {
   read_vector(pnh_, "odometry_noise_std", s.odometry_noise_std, 3);
   read_vector(pnh_, "max_speed", s.max_speed, 2);
   read_vector(pnh_, "max_accel", s.max_accel, 2);
+  // Deceleration as the firmware's own second rate; the plant's one rate
+  // (scenario or ~max_accel) when not given.
+  double max_decel[2] = {s.max_accel[0], s.max_accel[1]};
+  read_vector(pnh_, "max_decel", max_decel, 2);
+  for (int i = 0; i < 2; ++i)
+    if (!(std::isfinite(max_decel[i]) && max_decel[i] > 0))
+      throw std::invalid_argument("~max_decel must be two numbers > 0");
   pnh_.param("slip_std", s.slip_std, s.slip_std);
   pnh_.param("delay_steps", s.delay_steps, s.delay_steps);
   int seed = static_cast<int>(s.seed);
@@ -63,6 +70,11 @@ void PioneerSim::init() {
   char message[192];
   if (nasmc_plant_init(&plant_, &s, message, sizeof message) != 0)
     throw std::invalid_argument(std::string("plant: ") + message);
+  for (int i = 0; i < 2; ++i) {
+    flash_.accel[i] = s.max_accel[i];
+    flash_.decel[i] = max_decel[i];
+  }
+  firmware_ = flash_;
 
   pnh_.param("cmd_timeout", cmd_timeout_, 0.6);
   pnh_.param("motors_enabled", motors_enabled_, true);
@@ -90,6 +102,10 @@ void PioneerSim::init() {
            s.theta.theta[2], s.theta.theta[3], s.theta.theta[4],
            s.theta.theta[5], s.speed_bias[0], s.speed_bias[1], cmd_timeout_,
            publish_clock_ ? "publishing /clock" : "timer-driven");
+  ROS_INFO("pioneer_sim: firmware accel %g m/s^2, decel %g m/s^2, rot accel "
+           "%g rad/s^2, rot decel %g rad/s^2; speed limits %g m/s, %g rad/s",
+           flash_.accel[0], flash_.decel[0], flash_.accel[1], flash_.decel[1],
+           s.max_speed[0], s.max_speed[1]);
 
   pose_pub_ = pnh_.advertise<nav_msgs::Odometry>("pose", 20);
   if (publish_joints_)
@@ -100,6 +116,51 @@ void PioneerSim::init() {
   disable_srv_ = pnh_.advertiseService("disable_motors", &PioneerSim::on_disable, this);
   if (publish_clock_)
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  start_reconfigure_server();
+}
+
+void PioneerSim::start_reconfigure_server() {
+  reconfigure_.reset(new dynamic_reconfigure::Server<nasmc::PioneerSimConfig>(
+      reconfigure_mutex_, pnh_));
+  // As RosAria: the values start at 0 ("the robot's own") and the
+  // firmware's own values are published as the defaults.
+  nasmc::PioneerSimConfig flash;
+  reconfigure_->getConfigDefault(flash);
+  flash.trans_accel = flash_.accel[0];
+  flash.trans_decel = flash_.decel[0];
+  flash.rot_accel = flash_.accel[1];
+  flash.rot_decel = flash_.decel[1];
+  reconfigure_->setConfigDefault(flash);
+  reconfigure_->setCallback(
+      [this](nasmc::PioneerSimConfig& config, uint32_t level) {
+        on_reconfigure(config, level);
+      });
+}
+
+void PioneerSim::on_reconfigure(nasmc::PioneerSimConfig& config, uint32_t) {
+  struct Field {
+    double requested;
+    double* in_effect;
+    const char* name;
+  };
+  const Field fields[] = {
+      {config.trans_accel, &firmware_.accel[0], "trans_accel [m/s^2]"},
+      {config.trans_decel, &firmware_.decel[0], "trans_decel [m/s^2]"},
+      {config.rot_accel, &firmware_.accel[1], "rot_accel [rad/s^2]"},
+      {config.rot_decel, &firmware_.decel[1], "rot_decel [rad/s^2]"}};
+  // 0 or less keeps the firmware as it is, as RosAria does.
+  for (const Field& f : fields)
+    if (std::isfinite(f.requested) && f.requested > 0 &&
+        f.requested != *f.in_effect) {
+      ROS_INFO("pioneer_sim: setting %s %g -> %g", f.name, *f.in_effect,
+               f.requested);
+      *f.in_effect = f.requested;
+    }
+}
+
+void PioneerSim::plant_step(const double command[2]) {
+  apply_firmware_rates(firmware_, command, &plant_);
+  nasmc_plant_step(&plant_, command);
 }
 
 double PioneerSim::now_seconds() const {
@@ -132,7 +193,7 @@ void PioneerSim::step_and_publish(const ros::Time& stamp) {
   double command[2];
   watchdog_command(last_command_, last_command_time_, stamp.toSec(),
                    cmd_timeout_, motors_enabled_, command);
-  nasmc_plant_step(&plant_, command);
+  plant_step(command);
   nasmc_odometry odom;
   nasmc_plant_measure(&plant_, &odom);
 
@@ -204,7 +265,7 @@ void PioneerSim::on_timer(const ros::TimerEvent& event) {
     double command[2];
     watchdog_command(last_command_, last_command_time_, due, cmd_timeout_,
                      motors_enabled_, command);
-    nasmc_plant_step(&plant_, command);
+    plant_step(command);
   }
   if (samples > 1)
     ROS_WARN_THROTTLE(5.0, "pioneer_sim: timer %d samples late, caught up",

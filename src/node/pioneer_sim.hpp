@@ -7,6 +7,12 @@
 // ~enable_motors / ~disable_motors (std_srvs/Empty); the speed drops to
 // zero when no cmd_vel came for ~cmd_timeout (0.6 s, as RosAria).
 //
+// Firmware acceleration limits as RosAria presents a real robot's: a
+// dynamic_reconfigure server (cfg/PioneerSim.cfg: trans_accel, trans_decel,
+// rot_accel, rot_decel) whose ~parameter_descriptions dflt are the
+// simulated firmware's values (~max_accel, ~max_decel, or the scenario's
+// plant.max_accel) and whose ~set_parameters changes them live.
+//
 // Time: with ~publish_clock false it steps on a ros::Timer (wall time, or
 // the /clock of someone else). With ~publish_clock true it owns /clock and
 // runs ~real_time_factor times faster than real time, advancing the clock in
@@ -15,14 +21,19 @@
 #ifndef NASMC_NODE_PIONEER_SIM_HPP
 #define NASMC_NODE_PIONEER_SIM_HPP
 
+#include <memory>
 #include <string>
 
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "nasmc/PioneerSimConfig.h"
 #include "nasmc/plant.h"
+#include "sim_firmware.hpp"
 #include "sim_watchdog.hpp"
 
 namespace nasmc_node {
@@ -39,6 +50,10 @@ class PioneerSim {
   bool on_enable(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool on_disable(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   void on_timer(const ros::TimerEvent&);
+  void on_reconfigure(nasmc::PioneerSimConfig& config, uint32_t level);
+  void start_reconfigure_server();
+  // One plant sample under the firmware's accel/decel rates.
+  void plant_step(const double command[2]);
   void step_and_publish(const ros::Time& stamp);
   double now_seconds() const;
 
@@ -48,8 +63,13 @@ class PioneerSim {
   ros::ServiceServer enable_srv_, disable_srv_;
   ros::Timer timer_;
   tf2_ros::TransformBroadcaster tf_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<nasmc::PioneerSimConfig>>
+      reconfigure_;
 
   nasmc_plant plant_{};
+  FirmwareLimits flash_;     // what the firmware starts with (dflt)
+  FirmwareLimits firmware_;  // in effect, after ~set_parameters
   double last_command_[2] = {0, 0};
   double last_command_time_ = -1e9;
   bool motors_enabled_ = true;
