@@ -86,10 +86,19 @@ target_link_libraries(nasmc_sim nasmc_simlib)
 set_target_properties(nasmc_sim PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS nasmc_core nasmc_config nasmc_simlib
+# Sweep of random scenarios, every controller in one process (bench/sweep).
+find_package(Threads REQUIRED)
+add_library(nasmc_sweeplib src/sim/sweep.cpp)
+target_link_libraries(nasmc_sweeplib nasmc_simlib)
+add_executable(nasmc_sweep src/sim/sweep_main.cpp)
+target_link_libraries(nasmc_sweep nasmc_sweeplib Threads::Threads)
+set_target_properties(nasmc_sweep PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS nasmc_core nasmc_config nasmc_simlib nasmc_sweeplib
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS nasmc_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS nasmc_sim nasmc_sweep RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/nasmc/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch urdf cfg DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -139,6 +148,10 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_allocation test/test_allocation.cpp)
     target_link_libraries(test_allocation nasmc_core gtest_main)
   endif()
+
+  # Sweep cases of every class for the NA-SMC, told and not told (about a second).
+  catkin_add_gtest(test_sweep test/test_sweep.cpp)
+  target_link_libraries(test_sweep nasmc_sweeplib gtest_main)
 
   catkin_add_gtest(test_config test/test_config.cpp)
   target_link_libraries(test_config nasmc_config gtest_main)

@@ -1,0 +1,277 @@
+// nasmc_sweep: draws random scenarios (sweep.hpp) and runs every controller
+// on each, told and not told about the firmware, in this process; prints
+// one JSON object with every number (bench/sweep turns it into a report).
+//   nasmc_sweep [--seed S] [--count N] [--first I] [--jobs J] [--config FILE]
+//               [--controllers a,b,..] [--modes told,not_told] [--json OUT]
+//               [--write-scenarios DIR] [--no-run]
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "nasmc/sweep.hpp"
+
+namespace {
+
+void usage(std::ostream& os) {
+  os << "usage: nasmc_sweep [--seed S] [--count N] [--first I] [--jobs J] [--config FILE]\n"
+        "                   [--controllers a,b,..] [--modes told,not_told] [--json OUT]\n"
+        "                   [--write-scenarios DIR] [--no-run]\n"
+        "  cases I .. I+N-1 of seed S (default 1, 300, 0), every controller by default\n"
+        "  --write-scenarios  each case in each mode as DIR/sweep_s<S>_<i>_<mode>.yaml,\n"
+        "                     for nasmc_sim --scenario\n"
+        "  --no-run           only write the scenarios\n"
+        "  --json             where the results go (default: standard output)\n";
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string word;
+  while (std::getline(ss, word, ','))
+    if (!word.empty()) out.push_back(word);
+  return out;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  return buf;
+}
+
+std::string list(const double* v, int n) {
+  std::string out = "[";
+  for (int i = 0; i < n; ++i) out += (i ? ", " : "") + num(v[i]);
+  return out + "]";
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+std::string trajectory_json(const nasmc_trajectory& t) {
+  std::ostringstream os;
+  os << "{\"type\": " << quoted(nasmc_trajectory_type_name(t.type));
+  switch (t.type) {
+    case NASMC_TRAJ_PENTAGON:
+    case NASMC_TRAJ_SQUARE:
+      os << ", \"size\": " << num(t.size) << ", \"speed\": " << num(t.speed)
+         << ", \"heading\": " << num(t.heading);
+      break;
+    case NASMC_TRAJ_CIRCLE:
+      os << ", \"radius\": " << num(t.radius) << ", \"speed\": " << num(t.speed);
+      break;
+    case NASMC_TRAJ_LEMNISCATE:
+      os << ", \"size\": " << num(t.size) << ", \"period\": " << num(t.period);
+      break;
+    default:
+      os << ", \"points\": " << t.waypoint_count;
+      break;
+  }
+  return os.str() + "}";
+}
+
+std::string case_header_json(const nasmc::SweepCase& c, const nasmc::ReachBound& b) {
+  const nasmc_plant_settings& p = c.scenario.plant;
+  std::ostringstream os;
+  os << "{\"index\": " << c.index << ", \"class\": " << quoted(nasmc::sweep_class_name(c.klass))
+     << ", \"robot\": " << quoted(c.robot) << ", \"path_speed\": " << num(c.path_speed)
+     << ", \"summary\": " << quoted(c.summary)
+     << ", \"trajectory\": " << trajectory_json(c.scenario.trajectory)
+     << ", \"plant\": {\"max_accel\": " << list(p.max_accel, 2)
+     << ", \"max_speed\": " << list(p.max_speed, 2) << ", \"delay_steps\": " << p.delay_steps
+     << ", \"a\": " << num(p.a) << ", \"load_time\": " << num(p.load_changes[0].time)
+     << ", \"load_scale\": " << list(p.load_changes[0].theta_scale, 2)
+     << ", \"slip_std\": " << num(p.slip_std) << ", \"speed_bias\": " << list(p.speed_bias, 2)
+     << ", \"speed_noise_std\": " << list(p.speed_noise_std, 2)
+     << ", \"odometry_noise_std\": " << list(p.odometry_noise_std, 3) << "}"
+     << ", \"bound\": {\"jumps\": " << b.jumps << ", \"worst_jump_m_s\": " << num(b.worst_jump)
+     << ", \"worst_turn_rad\": " << num(b.worst_turn)
+     << ", \"accel_envelope_m_s2\": " << num(b.accel_envelope) << ", \"lag_s\": " << num(b.lag)
+     << ", \"peak_any_m\": " << num(b.peak_any) << ", \"peak_causal_m\": " << num(b.peak_causal)
+     << ", \"rms_causal_m\": " << num(b.rms_causal)
+     << ", \"share_within_max\": " << num(b.share_within_max)
+     << ", \"worst_reaction_s\": " << num(b.worst_reaction) << ", \"worst_trace\": [";
+  for (std::size_t i = 0; i < b.worst_trace.size(); ++i)
+    os << (i ? ", " : "") << list(b.worst_trace[i].data(), 4);
+  os << "]}";
+  return os.str();
+}
+
+std::string run_json(const nasmc::SweepRun& r) {
+  const nasmc::Metrics& m = r.metrics;
+  std::ostringstream os;
+  os << "{\"rms_after_settle_m\": " << num(m.rms_position_error_after_settle_m)
+     << ", \"max_after_settle_m\": " << num(m.max_position_error_after_settle_m)
+     << ", \"max_m\": " << num(m.max_position_error_m)
+     << ", \"share_within\": " << num(r.share_within)
+     << ", \"limit_cycle\": " << (r.limit_cycle ? "true" : "false")
+     << ", \"nonfinite\": " << m.nonfinite_outputs
+     << ", \"speed_violations\": " << m.limit_violations
+     << ", \"limit_violations\": " << r.rate_violations
+     << ", \"first_violation_step\": " << r.first_violation_step
+     << ", \"first_violation_status\": " << r.first_violation_status
+     << ", \"worst_violation\": " << num(r.worst_violation)
+     << ", \"total_variation\": " << num(m.control_total_variation)
+     << ", \"max_reference_lag_s\": " << num(r.max_reference_lag)
+     << ", \"final_delay_steps\": " << r.final_delay_steps
+     << ", \"final_accel_limit\": " << list(r.final_accel_limit, 2) << "}";
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  unsigned long long seed = 1;
+  int count = 300, first = 0;
+  int jobs = static_cast<int>(std::thread::hardware_concurrency());
+  std::string config_path, json_path, write_dir;
+  bool run = true;
+  std::vector<std::string> controllers, modes = {"told", "not_told"};
+  for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t)
+    controllers.push_back(nasmc_controller_type_name(static_cast<nasmc_controller_type>(t)));
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "nasmc_sweep: " << arg << " needs a value\n";
+        usage(std::cerr);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--seed") seed = std::strtoull(value().c_str(), nullptr, 10);
+    else if (arg == "--count") count = std::atoi(value().c_str());
+    else if (arg == "--first") first = std::atoi(value().c_str());
+    else if (arg == "--jobs") jobs = std::atoi(value().c_str());
+    else if (arg == "--config") config_path = value();
+    else if (arg == "--controllers") controllers = split(value());
+    else if (arg == "--modes") modes = split(value());
+    else if (arg == "--json") json_path = value();
+    else if (arg == "--write-scenarios") write_dir = value();
+    else if (arg == "--no-run") run = false;
+    else if (arg == "--help" || arg == "-h") {
+      usage(std::cout);
+      return 0;
+    } else {
+      std::cerr << "nasmc_sweep: unknown option '" << arg << "'\n";
+      usage(std::cerr);
+      return 2;
+    }
+  }
+  if (count < 0 || first < 0) {
+    std::cerr << "nasmc_sweep: --count and --first must be >= 0\n";
+    return 2;
+  }
+  std::vector<nasmc_controller_type> types;
+  for (const auto& name : controllers) {
+    const nasmc_controller_type t = nasmc_controller_type_from_name(name.c_str());
+    if (t == NASMC_CONTROLLER_TYPE_COUNT) {
+      std::cerr << "nasmc_sweep: unknown controller '" << name << "'\n";
+      return 2;
+    }
+    types.push_back(t);
+  }
+  std::vector<nasmc::SweepMode> mode_list;
+  for (const auto& name : modes) {
+    if (name == "told") mode_list.push_back(nasmc::SweepMode::kTold);
+    else if (name == "not_told") mode_list.push_back(nasmc::SweepMode::kNotTold);
+    else {
+      std::cerr << "nasmc_sweep: unknown mode '" << name << "' (told, not_told)\n";
+      return 2;
+    }
+  }
+
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::string> results(count);
+  std::vector<std::string> errors;
+  std::mutex errors_mutex;
+  std::atomic<int> next{0};
+  auto worker = [&]() {
+    for (int n = next++; n < count; n = next++) {
+      const int index = first + n;
+      try {
+        const nasmc::SweepCase c = nasmc::draw_sweep_case(seed, index);
+        if (!write_dir.empty()) {
+          for (nasmc::SweepMode mode : mode_list) {
+            const nasmc::Scenario sc = nasmc::sweep_scenario(c, mode);
+            std::ofstream out(write_dir + "/" + sc.name + ".yaml");
+            out << nasmc::scenario_to_yaml(
+                sc, "nasmc_sweep --seed " + std::to_string(seed) + ", case " +
+                        std::to_string(index) + ", " + nasmc::sweep_mode_name(mode) + ": " +
+                        c.summary);
+            if (!out) throw nasmc::ConfigError("cannot write " + write_dir + "/" + sc.name + ".yaml");
+          }
+        }
+        if (!run) continue;
+        std::string json = case_header_json(c, nasmc::reach_bound(c.scenario)) + ", \"runs\": {";
+        for (std::size_t m = 0; m < mode_list.size(); ++m) {
+          const nasmc::Scenario sc = nasmc::sweep_scenario(c, mode_list[m]);
+          json += std::string(m ? ", " : "") + quoted(nasmc::sweep_mode_name(mode_list[m])) + ": {";
+          for (std::size_t t = 0; t < types.size(); ++t)
+            json += std::string(t ? ", " : "") + quoted(nasmc_controller_type_name(types[t])) +
+                    ": " + run_json(nasmc::run_sweep(sc, types[t], config_path));
+          json += "}";
+        }
+        results[n] = json + "}}";
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(errors_mutex);
+        errors.push_back("case " + std::to_string(index) + ": " + e.what());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (!errors.empty()) {
+    for (const auto& e : errors) std::cerr << "nasmc_sweep: error: " << e << "\n";
+    return 1;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::cerr << "nasmc_sweep: " << count << " cases x " << mode_list.size() << " modes x "
+            << types.size() << " controllers in " << num(seconds) << " s\n";
+  if (!run) return 0;
+
+  std::ostringstream os;
+  os << "{\"seed\": " << seed << ", \"first\": " << first << ", \"count\": " << count
+     << ", \"duration_s\": " << num(nasmc::kSweepDuration)
+     << ", \"settle_time_s\": " << num(nasmc::kSweepSettleTime)
+     << ", \"within_m\": " << num(nasmc::kSweepWithinM)
+     << ", \"limit_cycle_share\": " << num(nasmc::kSweepLimitCycleShare)
+     << ", \"samples_ahead\": " << nasmc::kSweepSamplesAhead
+     << ", \"wall_time_s\": " << num(seconds) << ", \"controllers\": [";
+  for (std::size_t t = 0; t < types.size(); ++t)
+    os << (t ? ", " : "") << quoted(nasmc_controller_type_name(types[t]));
+  os << "], \"modes\": [";
+  for (std::size_t m = 0; m < mode_list.size(); ++m)
+    os << (m ? ", " : "") << quoted(nasmc::sweep_mode_name(mode_list[m]));
+  os << "], \"cases\": [\n";
+  for (int n = 0; n < count; ++n) os << (n ? ",\n" : "") << results[n];
+  os << "\n]}\n";
+  if (json_path.empty()) {
+    std::cout << os.str();
+  } else {
+    std::ofstream out(json_path);
+    out << os.str();
+    if (!out) {
+      std::cerr << "nasmc_sweep: cannot write '" << json_path << "'\n";
+      return 1;
+    }
+  }
+  return 0;
+}
