@@ -61,6 +61,17 @@ TEST(Config, EveryShippedScenarioLoads) {
   globfree(&g);
 }
 
+// The firmware-like scenarios (limits, delay) live apart from the matrix
+// that test_closed_loop holds to its ratios.
+TEST(Config, EveryFirmwareScenarioLoads) {
+  glob_t g;
+  ASSERT_EQ(glob(config_file("scenarios/firmware/*.yaml").c_str(), 0, nullptr, &g), 0);
+  EXPECT_GE(g.gl_pathc, 6u);
+  for (std::size_t i = 0; i < g.gl_pathc; ++i)
+    EXPECT_EQ(error_of([&] { nasmc::load_scenario(g.gl_pathv[i]); }), "") << g.gl_pathv[i];
+  globfree(&g);
+}
+
 TEST(Config, UnknownControllerKeyIsNamed) {
   nasmc_settings s;
   nasmc_settings_default(&s);
