@@ -86,7 +86,13 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/${rostest_file}.test DEPENDENCIES test_ros_tracking)
   endforeach()
   add_rostest(test/ros/node_lifecycle.test DEPENDENCIES nasmc_node)
+  # Limits read from the (simulated) driver, tracking under them, a live
+  # change through the driver's dynamic_reconfigure server.
+  add_rostest(test/ros/driver_limits.test DEPENDENCIES nasmc_node
+    pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
   add_rostest(test/ros/sim_firmware_limits.test DEPENDENCIES pioneer_sim_node)
+  add_rostest(test/ros/p2os_limits.test DEPENDENCIES nasmc_node
+    ${PROJECT_NAME}_generate_messages_py)
 
   # Fault injection and the LCM security test (test/ros/faults/): each test
   # starts, kills and restarts the nodes itself and owns or follows a fast

@@ -48,6 +48,19 @@ axle_offset_y: 0.0         # [m]
 # --- Driver --------------------------------------------------------------------
 enable_motors_service: ""  # e.g. RosAria/enable_motors (std_srvs/Empty), called once at start
 enable_motors_wait: 5.0    # [s] wait for that service before giving up with a warning
+# The limits applied are, per channel, the tightest of limits.max_speed / limits.max_accel
+# (the "own" ones, also what dynamic_reconfigure edits), the URDF's wheel limits and the
+# driver's; an acceleration limit takes the driver's acceleration and deceleration both.
+# Published latched on ~limits (nasmc/DriveLimits) with the source of each.
+driver: rosaria            # whose limits to read, asynchronously: rosaria (dynamic_reconfigure
+                           #   <driver_namespace>/parameter_descriptions dflt and parameter_updates:
+                           #   trans_accel, trans_decel, rot_accel, rot_decel; 0 = the robot's own),
+                           #   p2os (parameters max_xspeed, max_yawspeed, max_xaccel, max_yawaccel,
+                           #   max_xdecel, max_yawdecel under <driver_namespace>; 0 = unknown) or none
+driver_namespace: ""       # the driver node's namespace, relative to this node's namespace;
+                           #   "" = RosAria (rosaria) or p2os (p2os)
+driver_limits_wait: 5.0    # [s] wall; if the driver has given no limits by then, an INFO says the
+                           #   own ones stay (they are still taken whenever they come)
 
 # --- Telemetry (built when the nasmc_telemetry library is) ----------------------
 telemetry: false           # publish every step on LCM

@@ -13,9 +13,20 @@
                    cmd_motor_state: do that yourself (nasmc does not depend on
                    p2os_msgs).
   Names are relative: with ns:=robot1 they resolve to /robot1/RosAria/pose etc.
+
+  The acceleration and speed limits applied are the tighter of config's
+  limits.*, the URDF's and the driver's, read under driver_namespace:
+  RosAria's dynamic_reconfigure (trans_accel, trans_decel, rot_accel,
+  rot_decel; the robot's own values are the dflt of parameter_descriptions)
+  or p2os's max_xspeed, max_yawspeed, max_xaccel, max_yawaccel, max_xdecel,
+  max_yawdecel parameters. read_driver_limits:=false ignores the driver.
 -->
 <launch>
   <arg name="driver" default="rosaria"/>
+  <!-- The driver node's namespace, relative to ns (RosAria's node is
+       RosAria; the p2os_driver executable names itself p2os). -->
+  <arg name="driver_namespace" default="$(eval 'p2os' if driver == 'p2os' else 'RosAria')"/>
+  <arg name="read_driver_limits" default="true"/>
   <arg name="ns" default="/"/>
   <arg name="config" default="$(find nasmc)/config/nasmc.yaml"/>
   <arg name="node_config" default="$(find nasmc)/config/node.yaml"/>
@@ -49,6 +60,8 @@
       <param name="trajectory/type" value="$(arg trajectory)"/>
       <param name="trigger" value="$(arg trigger)"/>
       <param name="report_period" value="$(arg report_period)"/>
+      <param name="driver" value="$(eval driver if read_driver_limits else 'none')"/>
+      <param name="driver_namespace" value="$(arg driver_namespace)"/>
       <remap if="$(arg rosaria)" from="odom" to="RosAria/pose"/>
       <remap if="$(arg rosaria)" from="cmd_vel" to="RosAria/cmd_vel"/>
       <param if="$(eval rosaria and enable_motors)" name="enable_motors_service"

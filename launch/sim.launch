@@ -14,7 +14,8 @@
   The simulator offers its firmware's acceleration limits as RosAria does
   (RosAria/parameter_descriptions dflt, RosAria/set_parameters);
   firmware_max_accel:="[0.3, 1.745]" (and firmware_max_decel) replace the
-  scenario's plant.max_accel.
+  scenario's plant.max_accel. nasmc_node reads them unless
+  read_driver_limits:=false.
 -->
 <launch>
   <arg name="ns" default="/"/>
@@ -37,6 +38,7 @@
   <!-- [m/s^2, rad/s^2] as a YAML list; "" = the scenario's plant.max_accel. -->
   <arg name="firmware_max_accel" default=""/>
   <arg name="firmware_max_decel" default=""/>
+  <arg name="read_driver_limits" default="true"/>
   <arg name="frame_prefix" default="$(eval '' if ns == '/' else ns.strip('/') + '/')"/>
 
   <param if="$(arg fast)" name="/use_sim_time" value="true"/>
@@ -67,6 +69,7 @@
 
   <include file="$(find nasmc)/launch/nasmc.launch">
     <arg name="driver" value="rosaria"/>
+    <arg name="read_driver_limits" value="$(arg read_driver_limits)"/>
     <arg name="ns" value="$(arg ns)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="overrides" value="$(arg overrides)"/>

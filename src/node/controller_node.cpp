@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include <std_srvs/Empty.h>
 
 #include "nasmc/ControllerState.h"
+#include "nasmc/DriveLimits.h"
 #include "gain_reconfigure.hpp"
 #include "nasmc/config.hpp"
 #include "reference_path.hpp"
@@ -29,7 +31,8 @@ std::vector<std::string> node_parameter_names() {
       "left_wheel_joint", "right_wheel_joint", "wheel_radius", "track_width",
       "wheel_max_speed", "axle_offset_x", "axle_offset_y",
       "enable_motors_service", "enable_motors_wait", "telemetry", "lcm_url",
-      "lcm_channel", "frame_id"};
+      "lcm_channel", "frame_id", "driver", "driver_namespace",
+      "driver_limits_wait"};
   // dynamic_reconfigure keeps its fields as parameters of the node too.
   for (const auto& d : nasmc::NasmcGainsConfig::__getParamDescriptions__())
     names.push_back(d->name);
@@ -82,12 +85,27 @@ void ControllerNode::init() {
         "~travelled_path_stride and ~travelled_path_max must be >= 1");
 
   read_geometry();
-  cap_limits_by_geometry(&settings);
-  nasmc::validate_or_throw(settings, "limits capped by the robot geometry");
+  for (int i = 0; i < 2; ++i) {
+    own_max_speed_[i] = settings.max_speed[i];
+    own_max_accel_[i] = settings.max_accel[i];
+  }
+  urdf_max_speed_[0] = geometry_.max_linear_speed;
+  urdf_max_speed_[1] = geometry_.max_angular_speed;
+  setup_driver_limits();
+  limits_in_effect_ = combined_limits();
+  for (int i = 0; i < 2; ++i) {
+    settings.max_speed[i] = limits_in_effect_.max_speed[i].value;
+    settings.max_accel[i] = limits_in_effect_.max_accel[i].value;
+  }
+  nasmc::validate_or_throw(settings, "limits from the settings, URDF and driver");
 
   nasmc_error_info info;
   if (nasmc_controller_init(&controller_, &settings, &info) != NASMC_OK)
     throw nasmc::ConfigError(std::string("controller settings: ") + info.message);
+  reference_clock_ = ReferenceClock(settings.t0);
+  for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = settings.max_accel[i];
+  last_output_.delay_steps = settings.delay_steps < 0 ? 0 : settings.delay_steps;
+  last_output_.reference_rate = 1.0;
   load_initial_weights();
 
   ROS_INFO("nasmc_node parameters (%s):", pnh_.getNamespace().c_str());
@@ -97,10 +115,8 @@ void ControllerNode::init() {
            "~weights_file = '%s', ~initial_weights_file = '%s'",
            odom_timeout_, trigger.c_str(), autostart_ ? "true" : "false",
            weights_file_.c_str(), initial_weights_file_.c_str());
-  ROS_INFO("  limits in use: max_speed = [%.4f m/s, %.4f rad/s], "
-           "max_accel = [%.4f m/s^2, %.4f rad/s^2]",
-           controller_.settings.max_speed[0], controller_.settings.max_speed[1],
-           controller_.settings.max_accel[0], controller_.settings.max_accel[1]);
+  ROS_INFO("  limits in effect at start: %s",
+           describe_limits(limits_in_effect_).c_str());
   ROS_INFO("  loop: ros::Timer at T0 = %.4f s on %s time",
            controller_.settings.t0, ros::Time::isSimTime() ? "simulated" : "wall");
 
@@ -108,6 +124,8 @@ void ControllerNode::init() {
   state_pub_ = pnh_.advertise<nasmc::ControllerState>("state", 50);
   reference_path_pub_ = pnh_.advertise<nav_msgs::Path>("reference_path", 1, true);
   travelled_pub_ = pnh_.advertise<nav_msgs::Path>("travelled_path", 1);
+  limits_pub_ = pnh_.advertise<nasmc::DriveLimits>("limits", 1, true);
+  publish_limits();
   odom_sub_ = nh_.subscribe("odom", 20, &ControllerNode::on_odometry, this,
                             ros::TransportHints().tcpNoDelay());
   path_sub_ = nh_.subscribe("reference_trajectory", 1,
@@ -124,7 +142,7 @@ void ControllerNode::init() {
   reconfigure_.reset(new dynamic_reconfigure::Server<nasmc::NasmcGainsConfig>(
       reconfigure_mutex_, pnh_));
   nasmc::NasmcGainsConfig current;
-  gains_from_settings(controller_.settings, &current);
+  gains_from_settings(settings_with_own_limits(), &current);
   reconfigure_->updateConfig(current);
   reconfigure_->setCallback(
       [this](nasmc::NasmcGainsConfig& config, uint32_t level) {
@@ -155,6 +173,24 @@ void ControllerNode::init() {
 #endif
 
   call_enable_motors();
+  // After the publishers: a latched message may arrive at the first spin.
+  if (driver_ == Driver::kRosAria) {
+    driver_description_sub_ = nh_.subscribe(
+        driver_namespace_ + "/parameter_descriptions", 1,
+        &ControllerNode::on_driver_description, this);
+    driver_update_sub_ = nh_.subscribe(driver_namespace_ + "/parameter_updates",
+                                       1, &ControllerNode::on_driver_update, this);
+  } else if (driver_ == Driver::kP2os) {
+    // p2os reads its parameters once at its start; a change means a
+    // restarted driver. Cached reads: no call to the master once subscribed.
+    p2os_poll_timer_ = nh_.createWallTimer(
+        ros::WallDuration(2.0),
+        [this](const ros::WallTimerEvent&) { read_p2os_parameters(true); });
+  }
+  if (driver_ != Driver::kNone)
+    driver_wait_timer_ = nh_.createWallTimer(
+        ros::WallDuration(driver_limits_wait_), &ControllerNode::on_driver_wait,
+        this, true);
   publish_reference_path();
   running_ = autostart_;
   resume_pending_ = true;
@@ -178,6 +214,7 @@ void ControllerNode::read_geometry() {
   std::string xml;
   if (use_urdf && nh_.getParam(param_name, xml)) {
     geometry_ = drive_geometry_from_urdf(xml, left, right, base);
+    urdf_source_ = "URDF " + nh_.resolveName(param_name);
     ROS_INFO("geometry from %s: wheel radius %.4f m, track %.4f m, axle at "
              "(%.4f, %.4f) m in %s, wheel limit %.3f rad/s",
              nh_.resolveName(param_name).c_str(), geometry_.wheel_radius,
@@ -189,6 +226,7 @@ void ControllerNode::read_geometry() {
     pnh_.param("track_width", track, 0.33);
     pnh_.param("wheel_max_speed", wheel_max, 0.0);
     geometry_ = drive_geometry_from_values(radius, track, wheel_max);
+    urdf_source_ = "~wheel_max_speed";
     double offset[2] = {0, 0};
     pnh_.param("axle_offset_x", offset[0], 0.0);
     pnh_.param("axle_offset_y", offset[1], 0.0);
@@ -203,15 +241,188 @@ void ControllerNode::read_geometry() {
   for (const std::string& w : geometry_.warnings) ROS_WARN("%s", w.c_str());
 }
 
-void ControllerNode::cap_limits_by_geometry(nasmc_settings* s) const {
-  const double robot[2] = {geometry_.max_linear_speed,
-                           geometry_.max_angular_speed};
+nasmc_settings ControllerNode::settings_with_own_limits() const {
+  nasmc_settings s = controller_.settings;
   for (int i = 0; i < 2; ++i) {
-    if (robot[i] > 0 && robot[i] < s->max_speed[i]) {
-      ROS_WARN("max_speed[%d] %.4f is above what the wheels allow; using %.4f",
-               i, s->max_speed[i], robot[i]);
-      s->max_speed[i] = robot[i];
+    s.max_speed[i] = own_max_speed_[i];
+    s.max_accel[i] = own_max_accel_[i];
+  }
+  return s;
+}
+
+void ControllerNode::setup_driver_limits() {
+  pnh_.param<std::string>("driver", driver_name_, "rosaria");
+  if (driver_name_ == "rosaria")
+    driver_ = Driver::kRosAria;
+  else if (driver_name_ == "p2os")
+    driver_ = Driver::kP2os;
+  else if (driver_name_ == "none")
+    driver_ = Driver::kNone;
+  else
+    throw std::invalid_argument("~driver must be 'rosaria', 'p2os' or 'none', "
+                                "not '" + driver_name_ + "'");
+  std::string ns;
+  pnh_.param<std::string>("driver_namespace", ns, "");
+  // RosAria's node is named RosAria; p2os_driver's executable names itself p2os.
+  if (ns.empty()) ns = driver_ == Driver::kP2os ? "p2os" : "RosAria";
+  driver_namespace_ = nh_.resolveName(ns);
+  pnh_.param("driver_limits_wait", driver_limits_wait_, 5.0);
+  if (!(driver_limits_wait_ > 0) || !std::isfinite(driver_limits_wait_))
+    throw std::invalid_argument("~driver_limits_wait must be > 0 s");
+
+  switch (driver_) {
+    case Driver::kRosAria:
+      rosaria_limits_.reset(new RosAriaLimitReader(
+          driver_namespace_ + "/parameter_descriptions",
+          driver_namespace_ + "/parameter_updates"));
+      ROS_INFO("driver limits: RosAria's dynamic_reconfigure on %s/"
+               "parameter_descriptions and parameter_updates (read as they come)",
+               driver_namespace_.c_str());
+      break;
+    case Driver::kP2os:
+      ROS_INFO("driver limits: p2os parameters under %s", driver_namespace_.c_str());
+      // First read subscribes to the parameters: at start-up, before the
+      // control loop exists.
+      read_p2os_parameters(true);
+      break;
+    case Driver::kNone:
+      ROS_INFO("driver limits: not read (~driver none)");
+      break;
+  }
+}
+
+LimitSet ControllerNode::combined_limits() const {
+  return combine_limits(own_max_speed_, own_max_accel_, urdf_max_speed_,
+                        urdf_source_, driver_limits_);
+}
+
+void ControllerNode::apply_limits(const std::string& why) {
+  const LimitSet next = combined_limits();
+  if (!next.same_values(limits_in_effect_)) {
+    double speed[2], accel[2];
+    for (int i = 0; i < 2; ++i) {
+      speed[i] = next.max_speed[i].value;
+      accel[i] = next.max_accel[i].value;
     }
+    nasmc_error_info info;
+    if (nasmc_controller_set_limits(&controller_, speed, accel, &info) != NASMC_OK) {
+      ROS_ERROR("limits after %s refused, keeping %s: %s", why.c_str(),
+                describe_limits(limits_in_effect_).c_str(), info.message);
+      return;
+    }
+    // The core starts observing again from the new limits.
+    for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = accel[i];
+    ROS_INFO("limits in effect after %s: %s", why.c_str(),
+             describe_limits(next).c_str());
+  } else {
+    ROS_INFO("limits unchanged after %s: %s", why.c_str(),
+             describe_limits(next).c_str());
+  }
+  limits_in_effect_ = next;
+  publish_limits();
+}
+
+void ControllerNode::publish_limits() {
+  nasmc::DriveLimits msg;
+  msg.header.stamp = ros::Time::now();
+  for (int i = 0; i < 2; ++i) {
+    msg.max_speed[i] = limits_in_effect_.max_speed[i].value;
+    msg.max_accel[i] = limits_in_effect_.max_accel[i].value;
+    msg.max_speed_source[i] = limits_in_effect_.max_speed[i].source;
+    msg.max_accel_source[i] = limits_in_effect_.max_accel[i].source;
+    msg.own_max_speed[i] = own_max_speed_[i];
+    msg.own_max_accel[i] = own_max_accel_[i];
+    msg.urdf_max_speed[i] = urdf_max_speed_[i];
+    msg.driver_max_speed[i] = driver_limits_.max_speed[i].value;
+    msg.driver_accel[i] = driver_limits_.accel[i].value;
+    msg.driver_decel[i] = driver_limits_.decel[i].value;
+  }
+  msg.driver = driver_name_;
+  msg.driver_namespace = driver_namespace_;
+  msg.driver_heard = driver_heard_;
+  limits_pub_.publish(msg);
+}
+
+namespace {
+
+std::string describe_driver(const DriverLimits& d) {
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "speed [%g m/s, %g rad/s], accel [%g m/s^2, %g rad/s^2], "
+                "decel [%g m/s^2, %g rad/s^2] (0 = not given)",
+                d.max_speed[0].value, d.max_speed[1].value, d.accel[0].value,
+                d.accel[1].value, d.decel[0].value, d.decel[1].value);
+  return text;
+}
+
+}  // namespace
+
+void ControllerNode::on_driver_description(
+    const dynamic_reconfigure::ConfigDescription::ConstPtr& msg) {
+  if (!rosaria_limits_->on_description(*msg)) return;
+  driver_limits_ = rosaria_limits_->limits();
+  driver_heard_ = driver_heard_ || driver_limits_.any_known();
+  ROS_INFO("driver limits from %s: %s", driver_description_sub_.getTopic().c_str(),
+           describe_driver(driver_limits_).c_str());
+  apply_limits(driver_description_sub_.getTopic());
+}
+
+void ControllerNode::on_driver_update(const dynamic_reconfigure::Config::ConstPtr& msg) {
+  if (!rosaria_limits_->on_update(*msg)) return;
+  driver_limits_ = rosaria_limits_->limits();
+  driver_heard_ = driver_heard_ || driver_limits_.any_known();
+  ROS_INFO("driver limits from %s: %s", driver_update_sub_.getTopic().c_str(),
+           describe_driver(driver_limits_).c_str());
+  apply_limits(driver_update_sub_.getTopic());
+}
+
+void ControllerNode::read_p2os_parameters(bool cached) {
+  int count = 0;
+  const char* const* names = p2os_limit_parameter_names(&count);
+  std::map<std::string, double> found;
+  for (int i = 0; i < count; ++i) {
+    const std::string key = driver_namespace_ + "/" + names[i];
+    double v = 0;
+    if (cached ? ros::param::getCached(key, v) : ros::param::get(key, v))
+      found[names[i]] = v;
+  }
+  if (found == p2os_parameters_) return;
+  p2os_parameters_ = found;
+  const DriverLimits next = p2os_limits(found, driver_namespace_);
+  const bool changed = !next.same_values(driver_limits_);
+  driver_limits_ = next;
+  if (!changed) return;
+  driver_heard_ = driver_heard_ || next.any_known();
+  ROS_INFO("driver limits from the parameters under %s: %s",
+           driver_namespace_.c_str(), describe_driver(driver_limits_).c_str());
+  // At start-up the controller does not exist yet: init() combines them.
+  if (limits_pub_) apply_limits("p2os parameters under " + driver_namespace_);
+}
+
+void ControllerNode::on_driver_wait(const ros::WallTimerEvent&) {
+  if (driver_heard_) return;
+  ROS_INFO("no limits from the driver under %s within %.1f s: keeping %s; "
+           "they are taken whenever the driver gives them",
+           driver_namespace_.c_str(), driver_limits_wait_,
+           describe_limits(limits_in_effect_).c_str());
+}
+
+void ControllerNode::report_step_output(const nasmc_output& out) {
+  if (out.status & NASMC_STATUS_LIMIT_OBSERVED)
+    ROS_WARN_THROTTLE(10.0, "the robot accelerates more slowly than the limit "
+                      "applied: the controller uses [%.3f m/s^2, %.3f rad/s^2] "
+                      "as observed; applied [%.3f m/s^2 (%s), %.3f rad/s^2 (%s)]",
+                      out.accel_limit[0], out.accel_limit[1],
+                      limits_in_effect_.max_accel[0].value,
+                      limits_in_effect_.max_accel[0].source.c_str(),
+                      limits_in_effect_.max_accel[1].value,
+                      limits_in_effect_.max_accel[1].source.c_str());
+  if (out.delay_steps != last_delay_steps_) {
+    ROS_INFO("command delay in effect: %d samples (%s)", out.delay_steps,
+             controller_.settings.delay_steps == NASMC_DELAY_AUTO
+                 ? "estimated online, delay_steps auto"
+                 : "fixed by delay_steps");
+    last_delay_steps_ = out.delay_steps;
   }
 }
 
@@ -340,7 +551,8 @@ void ControllerNode::on_reference_path(const nav_msgs::Path::ConstPtr& msg) {
     return;
   }
   trajectory_ = t;
-  trajectory_step_ = 0;
+  // The path's stamps are its time law from now on: its own clock from 0.
+  reference_clock_.reset();
   ROS_INFO("following a %d-pose reference path over %.2f s", t.waypoint_count,
            t.waypoint_time[t.waypoint_count - 1]);
   publish_reference_path();
@@ -399,13 +611,23 @@ void ControllerNode::control_period() {
   } else {
     state.mode = nasmc::ControllerState::MODE_RUNNING;
   }
-  state.trajectory_time = trajectory_step_ * t0;
+  const double tau = reference_clock_.time();
+  state.trajectory_time = tau;
   state.step = controller_.state.steps;
   if (have_odometry_) state.odometry_age = now.toSec() - latest_.stamp;
+  for (int i = 0; i < 2; ++i) {
+    state.max_speed[i] = controller_.settings.max_speed[i];
+    state.max_accel[i] = controller_.settings.max_accel[i];
+  }
 
   if (state.mode != nasmc::ControllerState::MODE_RUNNING) {
     if (running_) resume_pending_ = true;
     publish_zero();
+    // No step: the last step's estimates, and the reference clock held.
+    for (int i = 0; i < 2; ++i) state.accel_limit[i] = last_output_.accel_limit[i];
+    state.delay_steps = last_output_.delay_steps;
+    state.reference_rate = 0;
+    state.reference_lag = last_output_.reference_lag;
     state_pub_.publish(state);
     return;
   }
@@ -414,13 +636,15 @@ void ControllerNode::control_period() {
   std::memset(&in, 0, sizeof in);
   std::memcpy(in.pose, latest_.pose, sizeof in.pose);
   std::memcpy(in.speed, latest_.speed, sizeof in.speed);
-  nasmc_trajectory_references(&trajectory_, trajectory_step_ * t0, t0, in.ref);
+  nasmc_trajectory_references(&trajectory_, tau, t0, in.ref);
   // The robot has been sent zero since the last step: the rate limit ramps
   // from there and no weight update is taken with the stale regressors.
   if (resume_pending_) nasmc_controller_notify_stopped(&controller_);
 
   nasmc_output out;
+  const double step_start_wall = wall_now();
   nasmc_controller_step(&controller_, &in, &out);
+  const double step_duration = wall_now() - step_start_wall;
   double command[2];
   if (guard_command(out.u, controller_.settings.max_speed, command)) {
     ++guarded_commands_;
@@ -440,17 +664,24 @@ void ControllerNode::control_period() {
     ++odometry_reused_;
   }
 
-  const double step_time = (trajectory_step_ + 1) * t0;
-  ++trajectory_step_;
+  // The governor's rate moves the reference clock; off, it is 1.
+  const double rate =
+      controller_.settings.governor_enabled
+          ? reference_clock_.advance(out.reference_rate,
+                                     controller_.settings.governor_min_rate,
+                                     controller_.settings.governor_max_rate)
+          : reference_clock_.advance(1.0, 1.0, 1.0);
   resume_pending_ = false;
   last_step_stamp_ = latest_.stamp;
+  report_step_output(out);
+  last_output_ = out;
 
 #ifdef NASMC_HAVE_TELEMETRY
   if (telemetry_)
     telemetry_->publish(static_cast<int64_t>(now.toNSec() / 1000), controller_,
-                        in, out, step_time - t0);
+                        in, out, step_duration);
 #else
-  (void)step_time;
+  (void)step_duration;
 #endif
 
   double point[3];
@@ -472,11 +703,15 @@ void ControllerNode::control_period() {
   state.weight_norm_f = out.weight_norm_f;
   state.weight_norm_g = out.weight_norm_g;
   state.weight_norm_delta = out.weight_norm_delta;
+  for (int i = 0; i < 2; ++i) state.accel_limit[i] = out.accel_limit[i];
+  state.delay_steps = out.delay_steps;
+  state.reference_rate = rate;
+  state.reference_lag = out.reference_lag;
   state.status = out.status;
   state.step = controller_.state.steps;
   state_pub_.publish(state);
 
-  if (trajectory_step_ % static_cast<uint64_t>(travelled_path_stride_) == 0) {
+  if (reference_clock_.steps() % static_cast<uint64_t>(travelled_path_stride_) == 0) {
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = now;
     pose.header.frame_id = frame_id_;
@@ -528,30 +763,50 @@ void ControllerNode::log_timing_summary() const {
 
 void ControllerNode::on_reconfigure(nasmc::NasmcGainsConfig& config,
                                     uint32_t /*level*/) {
+  // The gains server shows and edits the node's own limits; the controller
+  // runs on the tighter of them, the URDF's and the driver's.
+  const nasmc_settings own = settings_with_own_limits();
   nasmc_settings candidate;
   std::string changes;
+  LimitSet next;
   try {
-    candidate = settings_with_gains(controller_.settings, config, &changes);
+    candidate = settings_with_gains(own, config, &changes);
     if (changes.empty()) return;
-    cap_limits_by_geometry(&candidate);
-    nasmc::validate_or_throw(candidate, "dynamic_reconfigure");
+    next = combine_limits(candidate.max_speed, candidate.max_accel,
+                          urdf_max_speed_, urdf_source_, driver_limits_);
   } catch (const std::exception& e) {
     ROS_ERROR("dynamic_reconfigure change refused, gains unchanged: %s",
               e.what());
-    gains_from_settings(controller_.settings, &config);
+    gains_from_settings(own, &config);
     return;
+  }
+  const double own_speed[2] = {candidate.max_speed[0], candidate.max_speed[1]};
+  const double own_accel[2] = {candidate.max_accel[0], candidate.max_accel[1]};
+  for (int i = 0; i < 2; ++i) {
+    candidate.max_speed[i] = next.max_speed[i].value;
+    candidate.max_accel[i] = next.max_accel[i].value;
   }
   // init() resets the learning state: keep what has been learned.
   const nasmc_state learned = controller_.state;
   nasmc_error_info info;
   if (nasmc_controller_init(&controller_, &candidate, &info) != NASMC_OK) {
     ROS_ERROR("dynamic_reconfigure change refused: %s", info.message);
-    gains_from_settings(controller_.settings, &config);
+    gains_from_settings(own, &config);
     return;
   }
   controller_.state = learned;
-  gains_from_settings(controller_.settings, &config);  // shows any capping
+  for (int i = 0; i < 2; ++i) {
+    own_max_speed_[i] = own_speed[i];
+    own_max_accel_[i] = own_accel[i];
+  }
   ROS_INFO("gains changed:%s", changes.c_str());
+  if (!next.same_values(limits_in_effect_)) {
+    ROS_INFO("limits in effect after dynamic_reconfigure: %s",
+             describe_limits(next).c_str());
+    for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = candidate.max_accel[i];
+  }
+  limits_in_effect_ = next;
+  publish_limits();
 }
 
 bool ControllerNode::on_start(std_srvs::Trigger::Request&,
@@ -562,7 +817,7 @@ bool ControllerNode::on_start(std_srvs::Trigger::Request&,
   }
   res.success = true;
   res.message = "running at trajectory time " +
-                std::to_string(trajectory_step_ * controller_.settings.t0) + " s";
+                std::to_string(reference_clock_.time()) + " s";
   ROS_INFO("%s", res.message.c_str());
   return true;
 }
@@ -581,7 +836,7 @@ bool ControllerNode::on_reset(std_srvs::Trigger::Request&,
                               std_srvs::Trigger::Response& res) {
   nasmc_controller_reset(&controller_);
   if (have_initial_weights_) apply_weights(initial_weights_, &controller_.state);
-  trajectory_step_ = 0;
+  reference_clock_.reset();
   resume_pending_ = true;
   travelled_.poses.clear();
   res.success = true;

@@ -5,10 +5,14 @@
 #ifndef NASMC_NODE_CONTROLLER_NODE_HPP
 #define NASMC_NODE_CONTROLLER_NODE_HPP
 
+#include <climits>
+#include <map>
 #include <memory>
 #include <string>
 
 #include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/Config.h>
+#include <dynamic_reconfigure/ConfigDescription.h>
 #include <dynamic_reconfigure/server.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -18,7 +22,9 @@
 #include "nasmc/NasmcGainsConfig.h"
 #include "nasmc/controller.h"
 #include "nasmc/trajectory.h"
+#include "drive_limits.hpp"
 #include "odometry_input.hpp"
+#include "reference_clock.hpp"
 #include "timing_stats.hpp"
 #include "urdf_geometry.hpp"
 #include "weights_file.hpp"
@@ -43,9 +49,26 @@ class ControllerNode {
 
  private:
   enum class Trigger { kTimer, kOdometry };
+  enum class Driver { kRosAria, kP2os, kNone };
 
   void read_geometry();
-  void cap_limits_by_geometry(nasmc_settings* s) const;
+  // Limits: the tighter of the own settings, the URDF and the driver.
+  // Reading the driver is asynchronous (latched topics, cached parameters):
+  // control never waits for it, and the own limits hold until it speaks.
+  void setup_driver_limits();
+  LimitSet combined_limits() const;
+  // The settings in effect with the node's own limits in place of the
+  // combined ones: what dynamic_reconfigure shows and edits.
+  nasmc_settings settings_with_own_limits() const;
+  void apply_limits(const std::string& why);
+  void publish_limits();
+  void on_driver_description(
+      const dynamic_reconfigure::ConfigDescription::ConstPtr& msg);
+  void on_driver_update(const dynamic_reconfigure::Config::ConstPtr& msg);
+  void read_p2os_parameters(bool cached);
+  void on_driver_wait(const ros::WallTimerEvent&);
+  // Warnings and news from a step's output (observed limit, delay).
+  void report_step_output(const nasmc_output& out);
   void load_initial_weights();
   void call_enable_motors();
 
@@ -68,6 +91,9 @@ class ControllerNode {
   ros::NodeHandle nh_, pnh_;
   ros::Subscriber odom_sub_, path_sub_;
   ros::Publisher cmd_pub_, state_pub_, reference_path_pub_, travelled_pub_;
+  ros::Publisher limits_pub_;
+  ros::Subscriber driver_description_sub_, driver_update_sub_;
+  ros::WallTimer driver_wait_timer_, p2os_poll_timer_;
   ros::ServiceServer start_srv_, stop_srv_, reset_srv_, save_srv_;
   ros::Timer timer_, path_timer_;
   boost::recursive_mutex reconfigure_mutex_;
@@ -91,6 +117,21 @@ class ControllerNode {
   bool have_initial_weights_ = false;
   Weights initial_weights_{};
 
+  // Limits and their sources.
+  double own_max_speed_[2] = {0, 0}, own_max_accel_[2] = {0, 0};
+  double urdf_max_speed_[2] = {0, 0};  // 0 = the URDF gives none
+  std::string urdf_source_;
+  Driver driver_ = Driver::kRosAria;
+  std::string driver_name_ = "rosaria", driver_namespace_;
+  double driver_limits_wait_ = 5.0;
+  std::unique_ptr<RosAriaLimitReader> rosaria_limits_;
+  std::map<std::string, double> p2os_parameters_;
+  DriverLimits driver_limits_;
+  bool driver_heard_ = false;
+  LimitSet limits_in_effect_;
+  int last_delay_steps_ = INT_MIN;  // delay reported last; INT_MIN = none yet
+  nasmc_output last_output_{};       // for the ~state of periods without a step
+
   // Odometry seen so far.
   OdometrySample latest_;
   bool have_odometry_ = false;
@@ -107,7 +148,7 @@ class ControllerNode {
   // Run state.
   bool running_ = false;
   bool resume_pending_ = true;  // next step starts from a zero command
-  uint64_t trajectory_step_ = 0;  // reference time = step T0
+  ReferenceClock reference_clock_;  // tau: where r_ref is evaluated
   double last_step_stamp_ = -1;
   uint64_t guarded_commands_ = 0;
   nav_msgs::Path travelled_;
