@@ -15,9 +15,9 @@ node's own limits are 1.0 / 5.0. Checked:
     trans_decel.)
 """
 import math
+import os
 import sys
 import threading
-import time
 import unittest
 
 import dynamic_reconfigure.client
@@ -25,19 +25,13 @@ import rospy
 import rostest
 from nasmc.msg import ControllerState, DriveLimits
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), 'faults'))
+from faultlib import wait_for  # noqa: E402
+
 PKG = 'nasmc'
 EPS = 1e-9
 FIRMWARE = (0.3, 1.745)
 CHANGED_TRANS_ACCEL = 0.5
-
-
-def wait_for(condition, wall_seconds, step=0.01):
-    deadline = time.time() + wall_seconds
-    while time.time() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(step)
-    return condition()
 
 
 class Recorder(object):

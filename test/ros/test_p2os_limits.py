@@ -1,25 +1,19 @@
 #!/usr/bin/python3
 """nasmc_node reads p2os's limit parameters (p2os_limits.test)."""
+import os
 import sys
 import threading
-import time
 import unittest
 
 import rospy
 import rostest
 from nasmc.msg import DriveLimits
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), 'faults'))
+from faultlib import wait_for  # noqa: E402
+
 PKG = 'nasmc'
 EPS = 1e-9
-
-
-def wait_for(condition, wall_seconds, step=0.02):
-    deadline = time.time() + wall_seconds
-    while time.time() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(step)
-    return condition()
 
 
 class P2osLimits(unittest.TestCase):

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """pioneer_sim_node's firmware limits through its dynamic_reconfigure server
 (sim_firmware_limits.test): the same interface as RosAria's."""
+import os
 import sys
 import threading
 import time
@@ -13,16 +14,10 @@ from dynamic_reconfigure.msg import Config, ConfigDescription
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), 'faults'))
+from faultlib import wait_for  # noqa: E402
+
 PKG = 'nasmc'
-
-
-def wait_for(condition, wall_seconds, step=0.01):
-    deadline = time.time() + wall_seconds
-    while time.time() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(step)
-    return condition()
 
 
 def doubles(config):
@@ -58,7 +53,10 @@ class SimFirmwareLimits(unittest.TestCase):
             cls.speeds.append((time.time(), msg.twist.twist.linear.x))
 
     def drive(self, speed, seconds):
-        """Sends speed for seconds (wall) at 20 Hz; the speed at the end."""
+        """Sends speed for seconds (wall) at 20 Hz; the odometry speeds
+        received meanwhile."""
+        with self.lock:
+            first = len(self.speeds)
         end = time.time() + seconds
         while time.time() < end and not rospy.is_shutdown():
             twist = Twist()
@@ -66,7 +64,16 @@ class SimFirmwareLimits(unittest.TestCase):
             self.cmd.publish(twist)
             time.sleep(0.05)
         with self.lock:
-            return self.speeds[-1][1]
+            return [v for _, v in self.speeds[first:]]
+
+    @staticmethod
+    def ramp_speed(speeds, samples):
+        """The speed `samples` samples into the ramp from rest: counted from
+        the first sample that moves, so wall-clock jitter does not enter."""
+        moving = [k for k, v in enumerate(speeds) if v > 1e-9]
+        if not moving or moving[0] + samples - 1 >= len(speeds):
+            return None
+        return speeds[moving[0] + samples - 1]
 
     def test_firmware_limits_as_rosaria_offers_them(self):
         self.assertTrue(wait_for(lambda: self.description is not None and
@@ -82,10 +89,10 @@ class SimFirmwareLimits(unittest.TestCase):
         self.assertEqual(0.0, rospy.get_param('/RosAria/trans_accel'))
         self.assertTrue(wait_for(lambda: len(self.speeds) > 5, 10))
 
-        # Speed after 1 s of a 0.6 m/s command, from rest: the firmware's
-        # ramp (0.3 m/s^2, then 0.5 m/s^2) through the robot's lag.
+        # Speed 10 samples (1 s) into a 0.6 m/s command from rest: the
+        # firmware's ramp (0.3 m/s^2, then 0.5 m/s^2) through the robot's lag.
         self.drive(0.0, 1.0)
-        slow = self.drive(0.6, 1.0)
+        slow = self.ramp_speed(self.drive(0.6, 1.5), 10)
         self.drive(0.0, 4.0)
         client = dynamic_reconfigure.client.Client('/RosAria', timeout=15)
         client.update_configuration({'trans_accel': 0.5})
@@ -95,17 +102,20 @@ class SimFirmwareLimits(unittest.TestCase):
         client.update_configuration({'trans_accel': 0.0})
         self.assertTrue(wait_for(
             lambda: doubles(self.update)['trans_accel'] == 0.0, 10))
-        self.assertLess(abs(self.drive(0.0, 1.0)), 0.01)
-        fast = self.drive(0.6, 1.0)
-        print('speed 1 s into a 0.6 m/s command: %.3f m/s at 0.3 m/s^2, '
-              '%.3f m/s at 0.5 m/s^2' % (slow, fast))
-        sys.stdout.flush()
-        self.assertLess(slow, 0.3 + 1e-6)  # never beyond the ramp itself
-        self.assertGreater(slow, 0.1)
-        self.assertGreater(fast, 1.3 * slow)
-        self.assertLess(fast, 0.5 + 1e-6)
+        self.assertLess(abs(self.drive(0.0, 1.0)[-1]), 1e-6)
+        fast = self.ramp_speed(self.drive(0.6, 1.5), 10)
         self.drive(0.0, 0.5)
-
+        self.assertIsNotNone(slow)
+        self.assertIsNotNone(fast)
+        print('speed 10 samples into a 0.6 m/s command: %.4f m/s at 0.3 m/s^2, '
+              '%.4f m/s at 0.5 m/s^2' % (slow, fast))
+        sys.stdout.flush()
+        # Below the ramp itself (the robot lags it), and 5/3 of the slow one
+        # (a linear robot on a ramp from rest scales with the ramp's slope).
+        self.assertLess(slow, 0.3 * 1.0)
+        self.assertGreater(slow, 0.1)
+        self.assertAlmostEqual(fast / slow, 0.5 / 0.3, delta=0.02)
+        self.assertLess(fast, 0.5 * 1.0)
 
 if __name__ == '__main__':
     rospy.init_node('sim_firmware_limits_test')
