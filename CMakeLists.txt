@@ -46,6 +46,7 @@ add_library(nasmc_core
   src/core/rbf.c
   src/core/controller.c
   src/core/baselines.c
+  src/core/firmware.c
   src/core/settings.c
   src/core/plant.c
   src/core/trajectory.c)
@@ -139,6 +140,9 @@ if(CATKIN_ENABLE_TESTING)
     test/reference_eigen.cpp)
   target_include_directories(test_core PRIVATE test ${EIGEN3_INCLUDE_DIR})
   target_link_libraries(test_core nasmc_core gtest_main)
+
+  catkin_add_gtest(test_firmware test/test_firmware.cpp)
+  target_link_libraries(test_firmware nasmc_core gtest_main)
 
   catkin_add_gtest(test_closed_loop test/test_closed_loop.cpp)
   target_link_libraries(test_closed_loop nasmc_simlib gtest_main)

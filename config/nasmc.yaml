@@ -11,10 +11,26 @@ control_point_offset: 0.2  # a [m], control point ahead of the wheel axle, (1)
 kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
   gain: [0.2, 0.2]         # k_x, k_y [-], in (0, 1]; 0.2 closes 20 % of the error per sample
   saturation: [0.05, 0.05] # b_x, b_y [m]: at most 5 cm of correction per sample (0.5 m/s)
+  design_accel: [1.0, 5.0] # [m/s^2, rad/s^2]: the accelerations gain and saturation are for. With a
+                           # lower limit in effect (told or observed) both scale by sqrt(min ratio):
+                           # at a Pioneer's 0.3 m/s^2 and 1.745 rad/s^2, 0.55 of the values above
 
 limits:                    # applied to x_ref and to the command u
   max_speed: [0.75, 1.745] # [m/s, rad/s]: 0.75 m/s, 100 deg/s
-  max_accel: [1.0, 5.0]    # [m/s^2, rad/s^2]: per-sample rate limit max_accel*T0
+  max_accel: [1.0, 5.0]    # [m/s^2, rad/s^2]: per-sample rate limit max_accel*T0. The node takes
+                           # the tighter of this, the URDF's and the driver's (RosAria trans_accel ...)
+  detect: true             # lower the limit in effect when the robot is seen accelerating more
+                           # slowly than this (a firmware limit nobody told the controller)
+
+delay_steps: auto          # command delay of the robot [samples]: auto (estimated online from the lag
+                           # between commands and measured speeds) or a whole number 0..4
+
+governor:                  # reference governor: slows the reference's clock when the robot cannot
+                           # keep up (saturated commands, growing error), catches up afterwards
+  enabled: true
+  min_rate: 0.5            # slowest clock rate [-], in [0.05, 1]
+  max_rate: 1.25           # catch-up rate [-], in [1, 4]
+  max_lag: 2.0             # the clock is never more than this behind time [s]
 
 sliding:                   # surface (6)-(7) and reaching law (11)
   lambda: [1.66, 1.66]     # lambda_i [1/s], integral weight of S; rho = lambda T0 - 1
@@ -32,7 +48,10 @@ robust:                    # u_Delta = -Delta sign(S) of (46)
   max: [0.05, 0.05]        # cap on Delta_i [m/s, rad/s]
 
 adaptation:                # (17)-(19), (28)-(30)
-  f_structure: increment   # increment: f_hat = x(k) + Wf^T phi; plain: f_hat = Wf^T phi as printed
+  f_structure: relative    # relative (default): f_hat = (1 - g_hat) x(k) + Wf^T phi, so g_hat multiplies
+                           # v - x: the speed relaxes towards the applied command v, and the fit no longer
+                           # trades g_hat for the x-dependence of Wf^T phi. increment: f_hat = x(k) + Wf^T phi;
+                           # plain: f_hat = Wf^T phi as printed
   law: rls                 # how Wf and g_hat learn. rls: least squares fit of x(k) on
                            # [phi(x_bar(k-1)), u(k-1)] from the one-step prediction error (not in the
                            # paper; include/nasmc/controller.h step 4). gradient: (28)-(29) as printed.
@@ -56,7 +75,8 @@ projection:                # compact set chi_W of Sec. 4.3
   bound_f: 50.0            # sigma_f: ||Wf_i|| <= bound_f [m/s]; the fit of near-collinear features uses
                            # weights up to ~17 of opposite signs (f_hat itself stays small): 5 biased it
   bound_delta: 1.0         # sigma_delta: ||Wdelta_i|| <= bound_delta [m/s]
-  g_min: 0.1               # g_hat_i >= g_min > 0 keeps the sign of g and u bounded
+  g_min: 0.05              # g_hat_i >= g_min > 0 keeps the sign of g and u bounded; below the slowest
+                           # robot's T0/theta1 (Pioneer 3DX without laser at 2.5x load: 0.075)
   g_max: 2.0               # g_hat_i <= g_max
 
 # RBF layers (14): phi over x_bar = [x(k), x(k-1), x_ref(k+1), u(k-1)],
@@ -92,6 +112,9 @@ pid:                       # u = x_ref + kp e_p + ki sum(e_p T0) + kd de_p/T0, e
   kp: [1.0123333, 0.92266667] # th1/0.3, th2/0.3 [-]
   ki: [3.2783333, 3.575]      # th4/0.3, th6/0.3 [1/s]
   kd: [0.0, 0.0]              # [s]: off, a first-order channel needs no D and it amplifies odometry noise
+
+nominal:                   # the nominal robot: smc's f and g of (2); pid, kinematic and smc predict
+  robot: p2_with_computer  # across the command delay with it. Or theta: [th1 .. th6]
 
 oracle:                    # eq. (13) plus (46) with the true f and g (simulation keeps it current)
   robot: p2_with_computer  # or theta: [th1 .. th6]

@@ -163,6 +163,11 @@ NasmcReference::NasmcReference(const nasmc_settings& settings,
   eta_ = vec2(st_.eta);
   rho_ = lambda_ * st_.t0 - VectorXd::Ones(2);
   set_oracle_theta(st_.oracle_theta);
+  {
+    VectorXd th(6);
+    for (int i = 0; i < 6; ++i) th(i) = st_.nominal_theta.theta[i];
+    nominal_kappa_ = kappa_from_theta(th, st_.t0);
+  }
 
   w_f_.resize(2, NASMC_NEURONS);
   w_delta_.resize(2, NASMC_NEURONS);
@@ -180,7 +185,10 @@ NasmcReference::NasmcReference(const nasmc_settings& settings,
   }
   e_sum_ = vec2(initial.e_sum);
   x_prev_ = vec2(initial.x_prev);
-  u_prev_ = vec2(initial.u_prev);
+  u_prev_ = vec2(initial.fw.applied);
+  sent_prev_ = vec2(initial.u_prev);
+  quiet_.resize(2);
+  quiet_ << initial.fw.quiet[0], initial.fw.quiet[1];
   s_prev_ = vec2(initial.s_prev);
   x_pred_ = vec2(initial.x_pred);
   e_p_prev_ = vec2(initial.e_p_prev);
@@ -217,6 +225,7 @@ nasmc_state NasmcReference::initial_state(const nasmc_settings& settings) {
   st.w_g[0] = settings.g_init[0];
   st.w_g[1] = settings.g_init[1];
   for (int i = 0; i < 6; ++i) st.theta_hat[i] = settings.adaptive_theta_init.theta[i];
+  st.fw.quiet[0] = st.fw.quiet[1] = NASMC_DETECT_WINDOW + 1;
   for (auto& p : st.rls_cov)
     for (int j = 0; j < NASMC_RLS_PARAMS; ++j) p[j][j] = settings.rls_initial_covariance;
   return st;
@@ -245,8 +254,15 @@ const Output& NasmcReference::step(const nasmc_input& in) {
   if (!acceptable(in, st_)) {
     // Rejected: zero command, remembered for the rate limit; no learning,
     // no integral; the next step has no valid predecessor.
+    // The zero goes to the firmware, which ramps down to it at its limit.
     out_.status = NASMC_STATUS_INPUT_REJECTED | NASMC_STATUS_ADAPTATION_FROZEN;
-    u_prev_ = zero2;
+    for (int i = 0; i < 2; ++i) {
+      const double step = max_accel_(i) * st_.t0;
+      u_prev_(i) = clamp(clamp(0.0, u_prev_(i) - step, u_prev_(i) + step), -max_speed_(i),
+                         max_speed_(i));
+      quiet_(i) = std::max(quiet_(i), 2);
+    }
+    sent_prev_ = zero2;
     have_prev_ = false;
     return out_;
   }
@@ -286,25 +302,32 @@ const Output& NasmcReference::step(const nasmc_input& in) {
   // ADAPTATION_FROZEN means "no weight update this step", whatever the
   // type (only NASMC_NASMC ever updates).
   const bool adaptive = st_.type == NASMC_NASMC;
+  Eigen::VectorXi learn(2);
+  for (int i = 0; i < 2; ++i) {
+    learn(i) = quiet_(i) == 0;
+    if (quiet_(i) > 0) --quiet_(i);
+  }
   {
     bool updated = false;
     if (adaptive && have_prev_ && !in.freeze_adaptation) {
       for (int i = 0; i < 2; ++i) {
         // The error signal of the gradient laws: S_i(k) as printed, or the
         // one-step prediction error x_i(k) - x_hat_i(k) (adaptation_signal).
-        // Driven by S they skip a channel clipped at k-1.
         const bool by_surface = st_.adaptation_signal == NASMC_ADAPT_SURFACE;
         const double prediction_error = x(i) - x_pred_(i);
         const double err = by_surface ? s(i) : prediction_error;
-        const bool gradient_ok = !(by_surface && clipped_prev_(i));
         const bool rls = st_.adaptation_law == NASMC_LAW_RLS;
-        if (!gradient_ok && !rls) continue;
+        // g_hat multiplies v - x in the relative form, v otherwise.
+        const double g_reg = st_.f_structure == NASMC_F_RELATIVE
+                                 ? u_prev_(i) - x_prev_(i)
+                                 : u_prev_(i);
+        if (!learn(i)) continue;
         updated = true;
         if (rls) {
           // Textbook exponentially weighted least squares on
-          // q = [phi(k-1); u_i(k-1)] for [W_fi, g_hat_i].
+          // q = [phi(k-1); g regressor] for [W_fi, g_hat_i].
           VectorXd q(NASMC_RLS_PARAMS);
-          q << phi_prev_, u_prev_(i);
+          q << phi_prev_, g_reg;
           MatrixXd& p = rls_cov_[i];
           const double mu = st_.rls_forgetting;
           const VectorXd gain = p * q / (mu + q.dot(p * q));
@@ -318,13 +341,12 @@ const Output& NasmcReference::step(const nasmc_input& in) {
           if (trace > st_.rls_max_trace) p *= st_.rls_max_trace / trace;
         } else {
           w_f_.row(i) += st_.gamma_f * err * phi_prev_.transpose();
-          w_g_(i) += st_.gamma_g * err * u_prev_(i);
+          w_g_(i) += st_.gamma_g * err * g_reg;
         }
         // sigma-modification: W <- (1 - sigma) W + dW
         w_f_.row(i) *= 1.0 - st_.leakage;
-        if (gradient_ok)
-          w_delta_.row(i) = (1.0 - st_.leakage) * w_delta_.row(i) +
-                            st_.gamma_delta * err * psi_prev_.transpose();
+        w_delta_.row(i) = (1.0 - st_.leakage) * w_delta_.row(i) +
+                          st_.gamma_delta * err * psi_prev_.transpose();
         const double nf = w_f_.row(i).norm();
         if (nf > st_.bound_f) {
           w_f_.row(i) *= st_.bound_f / nf;
@@ -372,10 +394,11 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     }
   }
   switch (st_.type) {
-    case NASMC_NASMC:
-    case NASMC_SMC: {
+    case NASMC_NASMC: {
       VectorXd f_hat = w_f_ * phi;
       if (st_.f_structure == NASMC_F_INCREMENT) f_hat += x;
+      if (st_.f_structure == NASMC_F_RELATIVE)
+        f_hat += (VectorXd::Ones(2) - w_g_).cwiseProduct(x);
       const VectorXd delta_hat = w_delta_ * psi;
       const VectorXd v = -f_hat - delta_hat + x_ref_next -
                          rho_.cwiseProduct(e) -
@@ -388,9 +411,12 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       out_.u_delta = u_delta;
       break;
     }
+    case NASMC_SMC:
     case NASMC_ORACLE: {
-      const VectorXd f = dynamics_f(oracle_kappa_, x);
-      const VectorXd g = dynamics_g(oracle_kappa_);
+      // smc: the nominal robot's f and g; the oracle: the true robot's.
+      const VectorXd& kappa = st_.type == NASMC_SMC ? nominal_kappa_ : oracle_kappa_;
+      const VectorXd f = dynamics_f(kappa, x);
+      const VectorXd g = dynamics_g(kappa);
       const VectorXd v = -f + x_ref_next - rho_.cwiseProduct(e) -
                          alpha_.cwiseProduct(s) * t0 -
                          eta_.cwiseProduct(sg) * t0 + u_delta;
@@ -426,6 +452,13 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       out_.status |= NASMC_STATUS_ACCEL_LIMITED;
       clipped(i) = 1;
     }
+    // the commands as sent: one step of the configured limit apart
+    const double sent_lo = sent_prev_(i) - step, sent_hi = sent_prev_(i) + step;
+    if (u(i) < sent_lo || u(i) > sent_hi) {
+      u(i) = clamp(u(i), sent_lo, sent_hi);
+      out_.status |= NASMC_STATUS_ACCEL_LIMITED;
+      clipped(i) = 1;
+    }
     if (std::fabs(u(i)) > max_speed_(i)) {
       u(i) = clamp(u(i), -max_speed_(i), max_speed_(i));
       out_.status |= NASMC_STATUS_SPEED_LIMITED;
@@ -434,10 +467,19 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     if (!clipped(i)) e_sum_(i) += e(i) * t0;
   }
 
-  // x_hat(k+1) = f_hat + g_hat u + delta_hat with the command as sent.
-  x_pred_ = out_.f_hat + out_.g_hat.cwiseProduct(u) + out_.delta_hat;
   x_prev_ = x;
-  u_prev_ = u;
+  // The firmware applies u from its last setpoint at its limit: after a
+  // stop the two can disagree, and such a sample teaches nothing.
+  for (int i = 0; i < 2; ++i) {
+    const double step = max_accel_(i) * t0;
+    const double v = clamp(clamp(u(i), u_prev_(i) - step, u_prev_(i) + step), -max_speed_(i),
+                           max_speed_(i));
+    if (std::fabs(v - u(i)) > 1e-12) quiet_(i) = std::max(quiet_(i), 2);
+    u_prev_(i) = v;
+  }
+  sent_prev_ = u;
+  // x_hat(k+1) = f_hat + g_hat v + delta_hat with the command as applied.
+  x_pred_ = out_.f_hat + out_.g_hat.cwiseProduct(u_prev_) + out_.delta_hat;
   s_prev_ = s;
   phi_prev_ = phi;
   psi_prev_ = psi;

@@ -82,7 +82,8 @@ class NasmcReference {
   NasmcReference(const nasmc_settings& settings, const nasmc_state& initial);
 
   // The state reset() documents: memories zero, g_hat = g_init, adaptive
-  // theta_hat = adaptive_theta_init, and with rng = seed the weights
+  // theta_hat = adaptive_theta_init, no learning for the first
+  // NASMC_DETECT_WINDOW + 1 samples, and with rng = seed the weights
   // w_f[0][..], w_f[1][..], w_delta[0][..], w_delta[1][..] in that order,
   // each weight_init_std * nasmc_rng_normal(&rng).
   static nasmc_state initial_state(const nasmc_settings& settings);
@@ -107,7 +108,7 @@ class NasmcReference {
   nasmc_settings st_;
   Rbf rbf_f_, rbf_d_;
   VectorXd max_speed_, max_accel_, lambda_, alpha_, eta_, rho_;
-  VectorXd oracle_kappa_;
+  VectorXd oracle_kappa_, nominal_kappa_;
   // State.
   MatrixXd w_f_, w_delta_;
   MatrixXd rls_cov_[2];  // P_i, (m + 1) x (m + 1)
@@ -115,6 +116,11 @@ class NasmcReference {
       psi_prev_;
   VectorXd e_p_prev_;
   Eigen::VectorXi clipped_prev_;
+  // Firmware model with the delay fixed at 0 and the limit detector off:
+  // u_prev_ is then v(k-1), the command the firmware applied; quiet_
+  // counts the samples before a channel learns again.
+  Eigen::VectorXi quiet_;
+  VectorXd sent_prev_;  // u(k-1) as sent: the configured limit binds it
   bool have_prev_ = false;
   std::uint64_t steps_ = 0;
   Output out_;

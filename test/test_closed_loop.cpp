@@ -56,19 +56,26 @@ TEST(ClosedLoop, DisturbedPentagonNasmcMeetsItsBoundAndBeatsSmc) {
   const Metrics smc = run(sc, NASMC_SMC);
   EXPECT_LT(nasmc.rms_position_error_after_settle_m, kDisturbedPentagonBoundM);
   // The paper's observation: after 50 s learning puts the NA-SMC ahead of
-  // the same law with adaptation off.
+  // the same law with adaptation off (a least squares gain of ~0 and no
+  // W_delta step: the initial weights and g_hat stay).
+  nasmc_settings off = nasmc::settings_for_scenario(sc, "", NASMC_NASMC);
+  off.rls_initial_covariance = 1e-9;
+  off.rls_max_trace = 1e-8;
+  off.rls_forgetting = 1.0;
+  off.gamma_delta = 0.0;
+  const Metrics frozen = nasmc::run_closed_loop(sc, off, nullptr);
   EXPECT_LT(nasmc.rms_position_error_after_settle_m,
-            0.5 * smc.rms_position_error_after_settle_m);
+            0.5 * frozen.rms_position_error_after_settle_m);
+  // smc is the law with the nominal robot's f and g (a prior model the
+  // NA-SMC does without): learning reaches it.
+  EXPECT_LT(nasmc.rms_position_error_after_settle_m,
+            1.1 * smc.rms_position_error_after_settle_m);
 }
 
-// The tracking comparison of bench/tracking, as a guard with margin: on
-// every shipped scenario the NA-SMC stays within 1.5x of the oracle (the
-// same law knowing f and g; bench/results/tracking.md has the measured
-// ratios), and on every scenario but the nominal pentagon within 1.1x of
-// the best of smc, pid, kinematic and adaptive. With the one-sample delay
-// both the NA-SMC and the oracle end in a limit cycle whose amplitude
-// moves by 20 % with the last bits of any setting (ratio 1.2 to 1.6 under
-// 2 % perturbations): that scenario is held to 2x.
+// The tracking comparison of bench/tracking: on every shipped scenario
+// the NA-SMC stays within 1.25x of the oracle (the same law knowing f and
+// g; bench/results/tracking.md has the measured ratios, 0.96-1.1) and
+// within 1.1x of the best of smc, pid, kinematic and adaptive.
 TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
   glob_t g;
   ASSERT_EQ(glob((nasmc::default_config_dir() + "/scenarios/*.yaml").c_str(), 0, nullptr, &g), 0);
@@ -77,8 +84,7 @@ TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
     const Scenario sc = nasmc::load_scenario(g.gl_pathv[i]);
     const double nasmc = run(sc, NASMC_NASMC).rms_position_error_after_settle_m;
     const double oracle = run(sc, NASMC_ORACLE).rms_position_error_after_settle_m;
-    EXPECT_LT(nasmc, (sc.name == "pentagon_delay" ? 2.0 : 1.5) * oracle) << sc.name;
-    if (sc.name == "pentagon_nominal") continue;
+    EXPECT_LT(nasmc, 1.25 * oracle) << sc.name;
     double best_peer = 1e9;
     for (auto type : {NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE})
       best_peer = std::min(best_peer, run(sc, type).rms_position_error_after_settle_m);

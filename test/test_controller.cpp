@@ -33,6 +33,12 @@ nasmc_settings default_settings(nasmc_controller_type type) {
   s.type = type;
   s.t0 = kT0;
   s.a = kA;
+  // The reference models the firmware with the delay fixed at 0 and
+  // neither the limit detector nor the governor; test_firmware.cpp
+  // covers those.
+  s.delay_steps = 0;
+  s.detect_limits = 0;
+  s.governor_enabled = 0;
   return s;
 }
 
@@ -328,7 +334,7 @@ TEST(ControllerVsReference, NasmcMatchesWithADelayedPlant) {
            rough_inputs);
 }
 
-TEST(ControllerStep, SmcFirstStepMatchesHandArithmetic) {
+TEST(ControllerStep, NasmcFirstStepMatchesHandArithmetic) {
   // Zero weights, increment form: f_hat = x, delta_hat = 0, g_hat = g_init.
   // Control point at the origin, heading 0, at rest; the reference moves
   // along x at 0.2 m/s: r_ref = (0, 0), (0.02, 0), (0.04, 0).
@@ -340,7 +346,9 @@ TEST(ControllerStep, SmcFirstStepMatchesHandArithmetic) {
   //         - 0.01*0.1*sign(-0.2)) / 0.33
   //      = (0.259982006 - 0.16 + 0.02 + 0.001) / 0.33 = 0.366612141 m/s
   //   u2 = 0 (S2 = 0, sign(0) = 0).
-  nasmc_settings s = default_settings(NASMC_SMC);
+  // The NA-SMC's first step takes no update, so with zero weights it is
+  // the sliding law on f_hat = x and g_hat = g_init.
+  nasmc_settings s = default_settings(NASMC_NASMC);
   s.f_structure = NASMC_F_INCREMENT;
   s.weight_init_std = 0.0;
   s.kinematic.gain[0] = s.kinematic.gain[1] = 0.3;
@@ -477,8 +485,11 @@ TEST(ControllerStep, LeastSquaresStepMatchesHandArithmetic) {
   const double u_prev[2] = {0.3, -0.2};
   const double x_pred[2] = {0.25, -0.1};
   std::memcpy(c.state.phi_prev, phi, sizeof phi);
-  c.state.u_prev[0] = u_prev[0];
-  c.state.u_prev[1] = u_prev[1];
+  // v(k-1), the command the firmware applied; x(k-1) = 0, so the relative
+  // form's regressor v - x(k-1) is v itself
+  c.state.fw.applied[0] = u_prev[0];
+  c.state.fw.applied[1] = u_prev[1];
+  c.state.fw.quiet[0] = c.state.fw.quiet[1] = 0;
   c.state.x_pred[0] = x_pred[0];
   c.state.x_pred[1] = x_pred[1];
   c.state.have_prev = 1;
@@ -940,66 +951,47 @@ TEST(ControllerStep, FreezeAdaptationKeepsTheWeights) {
   EXPECT_NE(std::memcmp(loop.ctl.state.w_f, before.w_f, sizeof st.w_f), 0);
 }
 
-TEST(ControllerStep, ClippedChannelSkipsAdaptationAndIntegral) {
-  // Gradient law driven by S: a channel clipped at k-1 takes no update at
-  // k (the law did not get the command it asked for); a channel clipped at
-  // k does not integrate e(k).
+// A command clipped by the controller's own limits is what the robot
+// applies (the firmware model agrees with it), so the channel goes on
+// learning under both laws; a channel clipped at k does not integrate e(k).
+void clipped_channel_learns_but_does_not_integrate(nasmc_adaptation_law law) {
   nasmc_settings s = default_settings(NASMC_NASMC);
-  s.adaptation_law = NASMC_LAW_GRADIENT;
+  s.adaptation_law = law;
+  s.adaptation_signal = NASMC_ADAPT_SURFACE;
   s.gamma_delta = 0.1;
-  s.max_accel[1] = 0.6;  // a slow angular channel, clipped often
-  Loop loop(s, disturbed_plant(), pentagon());
-  int skipped = 0, integrated = 0;
+  s.max_accel[1] = 1.0;  // a slow angular channel, clipped often
+  nasmc_plant_settings ps = disturbed_plant();
+  ps.max_accel[1] = 1.0;  // and the robot's firmware agrees
+  Loop loop(s, ps, pentagon());
+  int learned = 0, after_clip = 0, integrated = 0;
   nasmc_state before = loop.ctl.state;
   loop.run(600, nullptr, [&](long k, const nasmc_input& in, const nasmc_output& out) {
     const nasmc_state& st = loop.ctl.state;
-    const bool clipped_now_1 = st.clipped_prev[1] != 0;
-    if (before.have_prev && !in.freeze_adaptation && !(out.status & NASMC_STATUS_INPUT_REJECTED)) {
-      for (int i = 0; i < 2; ++i) {
-        const bool same = std::memcmp(st.w_f[i], before.w_f[i], sizeof st.w_f[i]) == 0 &&
-                          std::memcmp(st.w_delta[i], before.w_delta[i], sizeof st.w_delta[i]) == 0 &&
-                          st.w_g[i] == before.w_g[i];
-        if (before.clipped_prev[i]) {
-          EXPECT_TRUE(same) << "channel " << i << " adapted after a clip, step " << k;
-          ++skipped;
-        }
-      }
+    if (before.have_prev && before.clipped_prev[1] && before.fw.quiet[1] == 0 &&
+        !in.freeze_adaptation && !(out.status & NASMC_STATUS_INPUT_REJECTED)) {
+      ++after_clip;
+      if (std::memcmp(st.w_f[1], before.w_f[1], sizeof st.w_f[1]) != 0 &&
+          std::memcmp(st.w_delta[1], before.w_delta[1], sizeof st.w_delta[1]) != 0)
+        ++learned;
     }
-    if (clipped_now_1) {
+    if (st.clipped_prev[1]) {
       EXPECT_EQ(st.e_sum[1], before.e_sum[1]) << "integrated while clipped, step " << k;
     } else {
       ++integrated;
     }
     before = st;
   });
-  EXPECT_GT(skipped, 10);
+  EXPECT_GT(after_clip, 10);
+  EXPECT_EQ(learned, after_clip);
   EXPECT_GT(integrated, 10);
 }
 
-// Least squares law: the fit of a clipped channel goes on (x_hat used the
-// command as sent, so the prediction error is still the model's), while
-// the S-driven W_delta of that channel holds.
-TEST(ControllerStep, ClippedChannelKeepsFittingUnderLeastSquares) {
-  nasmc_settings s = default_settings(NASMC_NASMC);
-  s.adaptation_law = NASMC_LAW_RLS;
-  s.adaptation_signal = NASMC_ADAPT_SURFACE;
-  s.gamma_delta = 0.1;
-  s.max_accel[1] = 0.6;
-  Loop loop(s, disturbed_plant(), pentagon());
-  int fitted = 0, held = 0;
-  nasmc_state before = loop.ctl.state;
-  loop.run(600, nullptr, [&](long, const nasmc_input& in, const nasmc_output& out) {
-    const nasmc_state& st = loop.ctl.state;
-    if (before.have_prev && before.clipped_prev[1] && !in.freeze_adaptation &&
-        !(out.status & NASMC_STATUS_INPUT_REJECTED)) {
-      if (std::memcmp(st.w_f[1], before.w_f[1], sizeof st.w_f[1]) != 0) ++fitted;
-      EXPECT_EQ(std::memcmp(st.w_delta[1], before.w_delta[1], sizeof st.w_delta[1]), 0);
-      ++held;
-    }
-    before = st;
-  });
-  EXPECT_GT(held, 10);
-  EXPECT_EQ(fitted, held);
+TEST(ControllerStep, ClippedChannelLearnsButDoesNotIntegrateGradient) {
+  clipped_channel_learns_but_does_not_integrate(NASMC_LAW_GRADIENT);
+}
+
+TEST(ControllerStep, ClippedChannelLearnsButDoesNotIntegrateLeastSquares) {
+  clipped_channel_learns_but_does_not_integrate(NASMC_LAW_RLS);
 }
 
 // ----------------------------------------------------------------- limits
@@ -1075,8 +1067,9 @@ TEST(ControllerStep, NominalModelDrivesSToZeroAndLyapunovDecreases) {
   constexpr int kSteps = 3000;
   nasmc_settings s = default_settings(NASMC_NASMC);
   // The Lyapunov argument (31)-(48) is the gradient law's, with the
-  // printed reaching law and no leakage.
+  // printed reaching law, g_hat multiplying u as in (18), and no leakage.
   s.adaptation_law = NASMC_LAW_GRADIENT;
+  s.f_structure = NASMC_F_INCREMENT;
   s.leakage = 0.0;
   s.gamma_delta = 0.1;
   s.g_init[0] = s.g_init[1] = 1.0;
@@ -1199,9 +1192,13 @@ TEST(ControllerStep, NotifyStoppedRampsFromZeroWithoutLearning) {
   nasmc_plant_measure(&p, &o);
   const nasmc_input in = make_input(o, t, 80);
   nasmc_controller_step(&c, &in, &out);
-  // One rate-limit step from zero, not from the last command.
+  // The commands as sent ramp from zero, not from the last command; the
+  // firmware model restarts from the measured speed (it ramps down from
+  // where it was), so the robot's next samples teach nothing.
   EXPECT_LE(std::fabs(out.u[0]), s.max_accel[0] * kT0 + kLimitTol);
   EXPECT_LE(std::fabs(out.u[1]), s.max_accel[1] * kT0 + kLimitTol);
+  EXPECT_NEAR(c.state.fw.applied[0], o.speed[0], s.max_accel[0] * kT0 + kLimitTol);
+  EXPECT_GT(c.state.fw.quiet[0], 0);
   EXPECT_TRUE(out.status & NASMC_STATUS_ADAPTATION_FROZEN);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(c.state.w_g[i], before.w_g[i]);

@@ -40,6 +40,8 @@ struct Metrics {
   double control_total_variation = 0;  // sum_k |u1(k)-u1(k-1)| + |u2..|
   double control_effort = 0;           // sum_k ||u(k)||^2 T0
   double rms_speed_error = 0;          // ||e|| RMS after settle
+  double share_within_20mm_after_settle = 0;  // of the samples after settle
+  double max_reference_lag_s = 0;      // governor: the reference clock's lag
   long nonfinite_outputs = 0;
   long limit_violations = 0;           // |u| beyond max_speed (+1e-9)
   long rejected_inputs = 0;

@@ -136,6 +136,11 @@ extern "C" {
  * like a non-finite sample. */
 #define NASMC_SPEED_PLAUSIBILITY 10.0
 #define NASMC_MAX_COORDINATE 1.0e6
+/* Command delay the core can model, in samples (delay_steps). */
+#define NASMC_MAX_DELAY_STEPS 4
+#define NASMC_DELAY_AUTO (-1) /* delay_steps: estimate it online */
+/* Reference samples an input can carry: r_ref(k) .. r_ref(k+d+2). */
+#define NASMC_REF_SAMPLES (NASMC_MAX_DELAY_STEPS + 3)
 
 typedef enum {
     NASMC_NASMC = 0,
@@ -149,7 +154,9 @@ typedef enum {
 
 typedef enum {
     NASMC_F_INCREMENT = 0, /* f_hat = x(k) + W_f^T phi */
-    NASMC_F_PLAIN          /* f_hat = W_f^T phi, (17) as printed */
+    NASMC_F_PLAIN,         /* f_hat = W_f^T phi, (17) as printed */
+    NASMC_F_RELATIVE       /* f_hat = (1 - g_hat) x(k) + W_f^T phi: the speed
+                              relaxes towards the applied command */
 } nasmc_f_structure;
 
 typedef enum {
@@ -184,8 +191,13 @@ enum {
     NASMC_STATUS_G_CLAMPED = 1u << 4,      /* g_hat held in [g_min, g_max] */
     NASMC_STATUS_ADAPTATION_FROZEN = 1u << 5, /* no weight update this step */
     NASMC_STATUS_REF_LIMITED = 1u << 6,    /* x_ref clipped to max_speed */
-    NASMC_STATUS_OUTPUT_GUARDED = 1u << 7  /* the law gave a non-finite
+    NASMC_STATUS_OUTPUT_GUARDED = 1u << 7, /* the law gave a non-finite
                                               command: a stop was sent */
+    NASMC_STATUS_LIMIT_OBSERVED = 1u << 8, /* the robot accelerates more
+                                              slowly than max_accel: the
+                                              limit in effect was lowered */
+    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9 /* the reference clock runs
+                                              slow or catches up */
 };
 
 /* RBF layer (14): phi_j(z) = exp(-||z - c_j||^2 / sigma_j^2) on scaled
@@ -201,10 +213,28 @@ typedef struct {
     double t0; /* T0 [s] */
     double a;  /* control point offset [m] */
     nasmc_kinematic_params kinematic; /* t0 and a are copied in by init */
+    /* Accelerations the kinematic gains are meant for: below them (the
+     * limit in effect is lower), gain and saturation scale down with the
+     * square root of the smallest ratio, so the pose loop stays slower
+     * than what the robot can deliver. */
+    double kinematic_design_accel[2]; /* [m/s^2, rad/s^2] */
 
     /* Limits of the robot, applied to x_ref and to u. */
     double max_speed[2]; /* [m/s, rad/s] */
     double max_accel[2]; /* [m/s^2, rad/s^2] */
+    /* Command delay of the robot in samples: 0..NASMC_MAX_DELAY_STEPS, or
+     * NASMC_DELAY_AUTO to estimate it from the lag between commands and
+     * measured speeds. */
+    int delay_steps;
+    int detect_limits;   /* nonzero: lower max_accel in effect when the
+                            robot is seen accelerating more slowly */
+
+    /* Reference governor: the caller advances the reference's clock by
+     * out.reference_rate T0 per sample. */
+    int governor_enabled;
+    double governor_min_rate;  /* slowest clock rate, (0, 1] */
+    double governor_max_rate;  /* catch-up rate, >= 1 */
+    double governor_max_lag;   /* bound on the clock's lag [s], > 0 */
 
     /* Sliding surface and reaching law, (6)-(16). */
     double lambda[2];
@@ -247,6 +277,10 @@ typedef struct {
      * e_p = x_ref - x. */
     double pid_kp[2], pid_ki[2], pid_kd[2];
 
+    /* The nominal robot: the model smc uses for f and g, and that pid,
+     * kinematic and smc use to predict across the command delay. */
+    nasmc_theta nominal_theta;
+
     /* Oracle: the true robot (the simulator keeps it current). */
     nasmc_theta oracle_theta;
 
@@ -257,6 +291,38 @@ typedef struct {
     double adaptive_leak[6];    /* L diagonal (sigma-modification) */
 } nasmc_settings;
 
+/* Samples over which the limit detector averages accelerations. */
+#define NASMC_DETECT_WINDOW 5
+
+/* The core's model of the robot's firmware between the command it sends
+ * and the speed the wheels are driven to, and what it has learned of it:
+ * the acceleration limit in effect and the command delay d. v(k) is the
+ * command applied in the period k -> k+1: u(k-d), rate limited from
+ * v(k-1) at the limit in effect and clipped to max_speed. */
+typedef struct {
+    double sent[NASMC_MAX_DELAY_STEPS + 1][2]; /* u(k-1-j) as sent */
+    double applied[2];     /* v(k-1) */
+    double accel_limit[2]; /* limit in effect [m/s^2, rad/s^2] */
+    int delay;             /* d in effect */
+    int quiet[2];          /* samples before a channel may learn again */
+    int resync;            /* next step: v(k-1) := measured speed */
+    /* limit detector */
+    double x_hist[NASMC_DETECT_WINDOW + 2][2]; /* x(k-j) */
+    double v_hist[NASMC_DETECT_WINDOW + 1][2]; /* v(k-1-j) */
+    int hist_count;
+    int mismatch_run[2];   /* samples the robot lagged the model in a row */
+    int lagging_now[2];    /* it lags in this sample: learn nothing from it */
+    int keepup_run[2];     /* samples the robot kept up at the limit */
+    double run_peak[2];    /* fastest averaged acceleration in the run */
+    /* delay estimator: for each candidate delay j, the firmware model's
+     * v(k-1) under j and a one-parameter lag model dx = b (v - x) */
+    double cand_applied[NASMC_MAX_DELAY_STEPS + 1][2];
+    double cand_gain[NASMC_MAX_DELAY_STEPS + 1][2];  /* b */
+    double cand_cov[NASMC_MAX_DELAY_STEPS + 1][2];   /* its variance */
+    double cand_residual[NASMC_MAX_DELAY_STEPS + 1]; /* a priori errors^2 */
+    int delay_candidate, candidate_count;
+} nasmc_firmware_state;
+
 /* Learning state and memory between steps. Everything reset() clears. */
 typedef struct {
     double w_f[2][NASMC_NEURONS];
@@ -266,7 +332,9 @@ typedef struct {
     double x_prev[2];  /* x(k-1) */
     double u_prev[2];  /* u(k-1), as sent */
     double s_prev[2];  /* S(k-1) */
-    double x_pred[2];  /* x_hat(k) predicted at k-1 with the sent u */
+    double x_pred[2];  /* x_hat(k) predicted at k-1 with the applied v(k-1) */
+    double x_ref_next_prev[2]; /* x_ref(k+1) of step k-1: RBF input of
+                                  the rollout across the delay */
     double phi_prev[NASMC_NEURONS];   /* phi(x_bar(k-1)) */
     double psi_prev[NASMC_NEURONS];   /* psi(S_bar(k-1)) */
     double e_p_prev[2];               /* PID: previous speed error */
@@ -276,6 +344,11 @@ typedef struct {
     int clipped_prev[2]; /* u(k-1) was clipped on that channel */
     int have_prev;       /* step k-1 was a valid step */
     uint64_t steps;      /* valid steps taken */
+    nasmc_firmware_state fw;
+    /* reference governor */
+    double reference_rate, reference_lag;
+    double governor_error_prev;
+    int governor_count;
 } nasmc_state;
 
 /* Constants init() derives from the settings, so that step() divides by
@@ -296,7 +369,11 @@ typedef struct {
 typedef struct {
     double pose[3];      /* base (axle midpoint) [x, y, psi] from odometry */
     double speed[2];     /* measured x(k) [m/s, rad/s] */
-    double ref[3][2];    /* control point reference r_ref(k), (k+1), (k+2) */
+    /* control point reference r_ref(k), r_ref(k+1), ...: ref_count samples
+     * (3 when 0); with a delay of d the step reads up to r_ref(k+d+2) and
+     * extrapolates along the last given segment beyond ref_count */
+    double ref[NASMC_REF_SAMPLES][2];
+    int ref_count;
     int freeze_adaptation; /* nonzero: take no weight update this step */
 } nasmc_input;
 
@@ -311,6 +388,13 @@ typedef struct {
     double u_delta[2];     /* robust term inside (16), before 1/g_hat */
     double surface_energy; /* 0.5 sum S_i^2: the S part of (31) */
     double weight_norm_f, weight_norm_g, weight_norm_delta; /* Frobenius */
+    double accel_limit[2]; /* acceleration limit in effect [m/s^2, rad/s^2]:
+                              max_accel, or lower where observed */
+    int delay_steps;       /* command delay in effect (fixed or estimated) */
+    double reference_rate; /* governor: advance the reference clock by this
+                              many T0 this sample (1 when off) */
+    double reference_lag;  /* governor: how far the reference clock is
+                              behind time [s], >= 0 */
     unsigned status;       /* NASMC_STATUS_* bits */
 } nasmc_output;
 
@@ -347,6 +431,14 @@ void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in,
  * odometry): the next step rate-limits from zero and takes no weight
  * update. What a rejected input does to the state, without a step. */
 void nasmc_controller_notify_stopped(nasmc_controller *c);
+
+/* New speed and acceleration limits (the driver's, read at run time):
+ * validated like init; the learned state is kept and the observed limit
+ * starts again from the new max_accel. */
+nasmc_error nasmc_controller_set_limits(nasmc_controller *c,
+                                        const double max_speed[2],
+                                        const double max_accel[2],
+                                        nasmc_error_info *info);
 
 /* Replaces the oracle's model (simulation: load changes). */
 void nasmc_controller_set_oracle_theta(nasmc_controller *c,

@@ -60,6 +60,11 @@ void nasmc_trajectory_eval(const nasmc_trajectory *t, double time,
 void nasmc_trajectory_references(const nasmc_trajectory *t, double time,
                                  double t0, double ref[3][2]);
 
+/* r_ref at time + j t0 for j = 0 .. count-1: with a command delay the
+ * controller reads further ahead (nasmc_input.ref, ref_count). */
+void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0,
+                              double ref[][2], int count);
+
 /* The heading of the path at time [rad]: where the robot should face. */
 double nasmc_trajectory_heading(const nasmc_trajectory *t, double time);
 

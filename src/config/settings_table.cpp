@@ -11,7 +11,7 @@
 namespace nasmc {
 namespace {
 
-enum class Kind { Real, Flag, Seed };
+enum class Kind { Real, Flag, Seed, Delay };
 
 struct Entry {
   SettingInfo info;
@@ -36,10 +36,28 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return s->kinematic.gain; }),
       real("kinematic.saturation", 2, "m", "b_x, b_y of (3)",
            [](nasmc_settings* s) { return s->kinematic.saturation; }),
+      real("kinematic.design_accel", 2, "m/s^2, rad/s^2",
+           "accelerations the kinematic gains are for; lower limits scale them down",
+           [](nasmc_settings* s) { return s->kinematic_design_accel; }),
       real("limits.max_speed", 2, "m/s, rad/s", "command and x_ref limits",
            [](nasmc_settings* s) { return s->max_speed; }),
       real("limits.max_accel", 2, "m/s^2, rad/s^2", "command rate limits",
            [](nasmc_settings* s) { return s->max_accel; }),
+      Entry{SettingInfo{"limits.detect", 1, "bool",
+                        "lower max_accel in effect when the robot is seen slower"},
+            Kind::Flag, [](nasmc_settings* s) -> void* { return &s->detect_limits; }},
+      Entry{SettingInfo{"delay_steps", 1, "samples",
+                        "command delay: auto (-1, estimated) or 0..4"},
+            Kind::Delay, [](nasmc_settings* s) -> void* { return &s->delay_steps; }},
+      Entry{SettingInfo{"governor.enabled", 1, "bool",
+                        "slow the reference clock when the robot cannot keep up"},
+            Kind::Flag, [](nasmc_settings* s) -> void* { return &s->governor_enabled; }},
+      real("governor.min_rate", 1, "-", "slowest reference clock rate, [0.05, 1]",
+           [](nasmc_settings* s) { return &s->governor_min_rate; }),
+      real("governor.max_rate", 1, "-", "catch-up clock rate, [1, 4]",
+           [](nasmc_settings* s) { return &s->governor_max_rate; }),
+      real("governor.max_lag", 1, "s", "bound on the reference clock's lag",
+           [](nasmc_settings* s) { return &s->governor_max_lag; }),
       real("sliding.lambda", 2, "1/s", "lambda_i of (6)",
            [](nasmc_settings* s) { return s->lambda; }),
       real("sliding.alpha", 2, "1/s", "alpha_i of A in (11), alpha T0 <= 1",
@@ -106,6 +124,8 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return s->pid_ki; }),
       real("pid.kd", 2, "s", "derivative gains",
            [](nasmc_settings* s) { return s->pid_kd; }),
+      real("nominal.theta", 6, "FACTS units", "the nominal robot's theta (smc's f and g)",
+           [](nasmc_settings* s) { return s->nominal_theta.theta; }),
       real("oracle.theta", 6, "FACTS units", "the true robot's theta",
            [](nasmc_settings* s) { return s->oracle_theta.theta; }),
       real("adaptive.theta_init", 6, "FACTS units", "theta_hat at start",
@@ -128,7 +148,7 @@ const Entry* find(const std::string& key) {
 
 const std::vector<std::string>& word_keys() {
   static const std::vector<std::string> keys = {
-      "controller", "adaptation.f_structure", "adaptation.signal", "adaptation.law", "oracle.robot", "adaptive.robot"};
+      "controller", "adaptation.f_structure", "adaptation.signal", "adaptation.law", "nominal.robot", "oracle.robot", "adaptive.robot"};
   return keys;
 }
 
@@ -247,6 +267,13 @@ void set_controller_setting(nasmc_settings* s, const std::string& key,
         throw ConfigError("'" + key + "' must be true/false or 0/1");
       *static_cast<int*>(field) = values[0] != 0.0;
       break;
+    case Kind::Delay:
+      if (values[0] != std::floor(values[0]) || values[0] < NASMC_DELAY_AUTO ||
+          values[0] > NASMC_MAX_DELAY_STEPS)
+        throw ConfigError("'" + key + "' must be auto (or -1) or a whole number in [0, " +
+                          std::to_string(NASMC_MAX_DELAY_STEPS) + "]");
+      *static_cast<int*>(field) = static_cast<int>(values[0]);
+      break;
     case Kind::Seed:
       if (values[0] < 0.0 || values[0] != std::floor(values[0]) || values[0] > 9.0e15)
         throw ConfigError("'" + key + "' must be a non-negative whole number");
@@ -268,6 +295,7 @@ std::vector<double> get_controller_setting(const nasmc_settings& s,
                     static_cast<double*>(field) + e->info.count);
       break;
     case Kind::Flag:
+    case Kind::Delay:
       values.push_back(*static_cast<int*>(field));
       break;
     case Kind::Seed:
@@ -290,8 +318,10 @@ void set_controller_word(nasmc_settings* s, const std::string& key,
       s->f_structure = NASMC_F_INCREMENT;
     else if (value == "plain")
       s->f_structure = NASMC_F_PLAIN;
+    else if (value == "relative")
+      s->f_structure = NASMC_F_RELATIVE;
     else
-      throw ConfigError("'adaptation.f_structure' must be increment or plain (got '" +
+      throw ConfigError("'adaptation.f_structure' must be increment, plain or relative (got '" +
                         value + "')");
   } else if (key == "adaptation.signal") {
     if (value == "surface")
@@ -308,12 +338,14 @@ void set_controller_word(nasmc_settings* s, const std::string& key,
       s->adaptation_law = NASMC_LAW_GRADIENT;
     else
       throw ConfigError("'adaptation.law' must be rls or gradient (got '" + value + "')");
-  } else if (key == "oracle.robot" || key == "adaptive.robot") {
+  } else if (key == "nominal.robot" || key == "oracle.robot" || key == "adaptive.robot") {
     const nasmc_theta* th = robot_by_name(value);
     if (!th)
       throw ConfigError("'" + key + "' must be one of " + robot_names() + " (got '" +
                         value + "')");
-    if (key == "oracle.robot")
+    if (key == "nominal.robot")
+      s->nominal_theta = *th;
+    else if (key == "oracle.robot")
       s->oracle_theta = *th;
     else
       s->adaptive_theta_init = *th;
@@ -337,9 +369,12 @@ static void apply_node(const YAML::Node& node, const std::string& prefix,
         if (!value.IsScalar()) throw ConfigError("'" + key + "' must be a word");
         set_controller_word(s, key, value.Scalar());
       } else if (find(key)) {
-        if (key == "robust.enabled" && value.IsScalar() &&
+        const Kind kind = find(key)->kind;
+        if (kind == Kind::Flag && value.IsScalar() &&
             (value.Scalar() == "true" || value.Scalar() == "false")) {
           set_controller_setting(s, key, {value.Scalar() == "true" ? 1.0 : 0.0});
+        } else if (kind == Kind::Delay && value.IsScalar() && value.Scalar() == "auto") {
+          set_controller_setting(s, key, {static_cast<double>(NASMC_DELAY_AUTO)});
         } else {
           set_controller_setting(s, key, yaml_numbers(value, key, where));
         }

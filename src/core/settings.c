@@ -14,6 +14,9 @@
 #define RLS_P0 27.0
 #define RLS_MAX_TRACE 1100.0
 #define LEAKAGE 1e-5
+#define GOVERNOR_MIN_RATE 0.5
+#define GOVERNOR_MAX_RATE 1.25
+#define GOVERNOR_MAX_LAG 2.0
 
 /* Five centres along the diagonal of the scaled input space, one neuron
  * per operating level from full reverse to full forward; wide enough
@@ -72,11 +75,19 @@ void nasmc_settings_default(nasmc_settings *s)
     }
     s->kinematic.t0 = s->t0;
     s->kinematic.a = s->a;
+    s->kinematic_design_accel[0] = 1.0;
+    s->kinematic_design_accel[1] = 5.0;
 
     s->max_speed[0] = 0.75;
     s->max_speed[1] = 1.745;
     s->max_accel[0] = 1.0;
     s->max_accel[1] = 5.0;
+    s->delay_steps = NASMC_DELAY_AUTO;
+    s->detect_limits = 1;
+    s->governor_enabled = 1;
+    s->governor_min_rate = GOVERNOR_MIN_RATE;
+    s->governor_max_rate = GOVERNOR_MAX_RATE;
+    s->governor_max_lag = GOVERNOR_MAX_LAG;
 
     for (i = 0; i < 2; ++i) {
         s->lambda[i] = 1.66;
@@ -89,7 +100,7 @@ void nasmc_settings_default(nasmc_settings *s)
     s->robust_alpha0 = 0.001;
     s->robust_gain = ROBUST_GAIN;
 
-    s->f_structure = NASMC_F_INCREMENT;
+    s->f_structure = NASMC_F_RELATIVE;
     s->adaptation_signal = NASMC_ADAPT_SURFACE;
     s->adaptation_law = NASMC_LAW_RLS;
     default_rbf_star(&s->rbf_f, kSpeedScale, RBF_F_WIDTH);
@@ -99,7 +110,7 @@ void nasmc_settings_default(nasmc_settings *s)
     s->gamma_delta = 1e-4;
     s->bound_f = 50.0;
     s->bound_delta = 1.0;
-    s->g_min = 0.1;
+    s->g_min = 0.05;
     s->g_max = 2.0;
     s->g_init[0] = 1.95;
     s->g_init[1] = 1.95;
@@ -116,6 +127,7 @@ void nasmc_settings_default(nasmc_settings *s)
                        &s->pid_kp[1], &s->pid_ki[1]);
     s->pid_kd[0] = s->pid_kd[1] = 0.0;
 
+    s->nominal_theta = *nominal;
     s->oracle_theta = *nominal;
     s->adaptive_theta_init = *nominal;
     s->adaptive_k[0] = s->adaptive_k[1] = 4.0;
@@ -213,6 +225,10 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                     s->kinematic.saturation[i] <= 100.0,
                 "kinematic.saturation[%d] must be in (0, 100] m (got %g)", i,
                 s->kinematic.saturation[i]);
+        REQUIRE(finite_positive(s->kinematic_design_accel[i]) &&
+                    s->kinematic_design_accel[i] <= 1e4,
+                "kinematic.design_accel[%d] must be in (0, 1e4] (got %g)", i,
+                s->kinematic_design_accel[i]);
         REQUIRE(finite_positive(s->max_speed[i]) && s->max_speed[i] <= 100.0,
                 "limits.max_speed[%d] must be in (0, 100] (got %g)", i, s->max_speed[i]);
         REQUIRE(finite_positive(s->max_accel[i]) && s->max_accel[i] <= 1e4,
@@ -243,11 +259,28 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                 "adaptive.k[%d] must be > 0 with k*T0 <= 1 (got %g)", i,
                 s->adaptive_k[i]);
     }
+    REQUIRE(s->delay_steps == NASMC_DELAY_AUTO ||
+                (s->delay_steps >= 0 && s->delay_steps <= NASMC_MAX_DELAY_STEPS),
+            "delay_steps must be auto or in [0, %d] (got %d)", NASMC_MAX_DELAY_STEPS,
+            s->delay_steps);
+    REQUIRE(s->detect_limits == 0 || s->detect_limits == 1,
+            "limits.detect must be 0 or 1 (got %d)", s->detect_limits);
+    REQUIRE(s->governor_enabled == 0 || s->governor_enabled == 1,
+            "governor.enabled must be 0 or 1 (got %d)", s->governor_enabled);
+    REQUIRE(isfinite(s->governor_min_rate) && s->governor_min_rate >= 0.05 &&
+                s->governor_min_rate <= 1.0,
+            "governor.min_rate must be in [0.05, 1] (got %g)", s->governor_min_rate);
+    REQUIRE(in_range(s->governor_max_rate, 1.0, 4.0),
+            "governor.max_rate must be in [1, 4] (got %g)", s->governor_max_rate);
+    REQUIRE(isfinite(s->governor_max_lag) && s->governor_max_lag > 0.0 &&
+                s->governor_max_lag <= 60.0,
+            "governor.max_lag must be in (0, 60] s (got %g)", s->governor_max_lag);
     REQUIRE(s->robust_enabled == 0 || s->robust_enabled == 1,
             "robust.enabled must be 0 or 1 (got %d)", s->robust_enabled);
     REQUIRE(in_range(s->robust_alpha0, 0.0, 1e3),
             "robust.alpha0 must be in [0, 1e3] (got %g)", s->robust_alpha0);
-    REQUIRE(s->f_structure == NASMC_F_INCREMENT || s->f_structure == NASMC_F_PLAIN,
+    REQUIRE(s->f_structure == NASMC_F_INCREMENT || s->f_structure == NASMC_F_PLAIN ||
+                s->f_structure == NASMC_F_RELATIVE,
             "f_structure %d is unknown", (int)s->f_structure);
     REQUIRE(s->adaptation_signal == NASMC_ADAPT_SURFACE ||
                 s->adaptation_signal == NASMC_ADAPT_PREDICTION,
@@ -292,6 +325,9 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
         REQUIRE(in_range(s->oracle_theta.theta[i], -100.0, 100.0),
                 "oracle.theta[%d] must be in [-100, 100] (got %g)", i,
                 s->oracle_theta.theta[i]);
+        REQUIRE(in_range(s->nominal_theta.theta[i], -100.0, 100.0),
+                "nominal.theta[%d] must be in [-100, 100] (got %g)", i,
+                s->nominal_theta.theta[i]);
         REQUIRE(in_range(s->adaptive_theta_init.theta[i], -100.0, 100.0),
                 "adaptive.theta_init[%d] must be in [-100, 100] (got %g)", i,
                 s->adaptive_theta_init.theta[i]);
@@ -306,6 +342,8 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
     }
     REQUIRE(s->oracle_theta.theta[0] >= 1e-3 && s->oracle_theta.theta[1] >= 1e-3,
             "oracle.theta[0] and theta[1] (th1, th2) must be >= 1e-3 s");
+    REQUIRE(s->nominal_theta.theta[0] >= 1e-3 && s->nominal_theta.theta[1] >= 1e-3,
+            "nominal.theta[0] and theta[1] (th1, th2) must be >= 1e-3 s");
     REQUIRE(s->adaptive_theta_init.theta[0] >= 1e-3 &&
                 s->adaptive_theta_init.theta[1] >= 1e-3,
             "adaptive.theta_init[0] and [1] (th1, th2) must be >= 1e-3 s");

@@ -182,8 +182,14 @@ void nasmc_trajectory_eval(const nasmc_trajectory *t, double time,
 void nasmc_trajectory_references(const nasmc_trajectory *t, double time,
                                  double t0, double ref[3][2])
 {
+    nasmc_trajectory_samples(t, time, t0, ref, 3);
+}
+
+void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0,
+                              double ref[][2], int count)
+{
     int j;
-    for (j = 0; j < 3; ++j) nasmc_trajectory_eval(t, time + j * t0, ref[j]);
+    for (j = 0; j < count; ++j) nasmc_trajectory_eval(t, time + j * t0, ref[j]);
 }
 
 double nasmc_trajectory_heading(const nasmc_trajectory *t, double time)

@@ -39,6 +39,9 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
   const long steps = std::lround(scenario.duration / t0);
   MetricsAccumulator metrics(scenario.settle_time, t0, settings.max_speed);
 
+  // The governor's clock: the controller follows r_ref(t - lag), while the
+  // metrics compare with r_ref(t), the reference as the user gave it.
+  double reference_lag = 0.0, reference_rate = 1.0;
   for (long k = 0; k < steps; ++k) {
     const double time = k * t0;
     nasmc_odometry odom;
@@ -48,7 +51,11 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
     std::memset(&in, 0, sizeof(in));
     std::memcpy(in.pose, odom.pose, sizeof(in.pose));
     std::memcpy(in.speed, odom.speed, sizeof(in.speed));
-    nasmc_trajectory_references(&scenario.trajectory, time, t0, in.ref);
+    nasmc_trajectory_samples(&scenario.trajectory, time - reference_lag,
+                             reference_rate * t0, in.ref, NASMC_REF_SAMPLES);
+    in.ref_count = NASMC_REF_SAMPLES;
+    double ref_now[2];
+    nasmc_trajectory_eval(&scenario.trajectory, time, ref_now);
 
     if (settings.type == NASMC_ORACLE)
       nasmc_controller_set_oracle_theta(&controller, &plant.theta_now);
@@ -60,8 +67,10 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     const double error =
-        std::hypot(in.ref[0][0] - plant.point[0], in.ref[0][1] - plant.point[1]);
+        std::hypot(ref_now[0] - plant.point[0], ref_now[1] - plant.point[1]);
     metrics.add(time, error, out);
+    reference_lag = out.reference_lag;
+    reference_rate = out.reference_rate;
 
     if (observer) {
       StepRecord rec;

@@ -31,10 +31,12 @@ void MetricsAccumulator::add(double time, double position_error,
     sum_sq_after_ += position_error * position_error;
     sum_speed_sq_after_ += out.e[0] * out.e[0] + out.e[1] * out.e[1];
     count_after_++;
+    if (position_error <= 0.02) within_after_++;
     if (position_error > m_.max_position_error_after_settle_m)
       m_.max_position_error_after_settle_m = position_error;
   }
   m_.final_position_error_m = position_error;
+  if (out.reference_lag > m_.max_reference_lag_s) m_.max_reference_lag_s = out.reference_lag;
 }
 
 Metrics MetricsAccumulator::result() const {
@@ -43,6 +45,7 @@ Metrics MetricsAccumulator::result() const {
   if (count_after_ > 0) {
     r.rms_position_error_after_settle_m = std::sqrt(sum_sq_after_ / count_after_);
     r.rms_speed_error = std::sqrt(sum_speed_sq_after_ / count_after_);
+    r.share_within_20mm_after_settle = static_cast<double>(within_after_) / count_after_;
   }
   return r;
 }

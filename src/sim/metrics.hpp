@@ -15,7 +15,7 @@ class MetricsAccumulator {
  private:
   double settle_time_, t0_, max_speed_[2];
   double sum_sq_ = 0, sum_sq_after_ = 0, sum_speed_sq_after_ = 0;
-  long count_after_ = 0;
+  long count_after_ = 0, within_after_ = 0;
   double u_prev_[2] = {0, 0};
   Metrics m_;
 };

@@ -1,0 +1,309 @@
+/* The core's model of the Pioneer firmware between command and wheels:
+ * the command delay, the acceleration limit in effect, and what the
+ * measured speeds say about both (see controller.h, "What the robot
+ * applied"). */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+/* A lag run this long (0.8 s) lowers the limit; a first-order robot of
+ * time constant theta1 catches up with a ramp within ~theta1 ln 3, which
+ * is 0.6 s for the slowest identified Pioneer. */
+#define DETECT_RUN 5
+/* The robot lags when the model's applied command changes this many
+ * times faster than the measured speed. */
+#define DETECT_RATIO 1.6
+/* The model ramps when its applied command moves at this share of the
+ * limit over the window; the measured acceleration is flat when it grew
+ * by less than this factor over the last two samples. */
+#define DETECT_RAMP 0.5
+#define DETECT_FLAT 1.15
+/* The new limit: the fastest averaged acceleration seen, with a margin
+ * (a sluggish robot, theta1 0.5 s, shows 0.8 of its firmware's ramp over
+ * the window). */
+#define DETECT_MARGIN 1.15
+/* The limit in effect never drops below this share of max_accel. */
+#define DETECT_FLOOR 0.05
+/* Samples of pushing at the limit with the robot keeping up before the
+ * limit in effect is raised by DETECT_RAISE. */
+#define KEEPUP_RUN 5
+#define KEEPUP_SHARE 0.9
+#define DETECT_RAISE 1.1
+/* Delay estimator: forgetting per sample, samples a new lag must win in
+ * a row, and by how much its correlation must beat the current one. */
+#define DELAY_FORGETTING 0.99
+#define DELAY_CONFIRM 30
+#define DELAY_MARGIN 1.5
+
+/* Where the estimate starts: Pioneer commands typically take effect one
+ * packet later, and predicting one sample too far costs less than one too
+ * short. */
+#define DELAY_INITIAL 1
+
+static int delay_setting(const nasmc_settings *s)
+{
+    return s->delay_steps == NASMC_DELAY_AUTO ? DELAY_INITIAL : s->delay_steps;
+}
+
+void nasmc_firmware_reset(nasmc_controller *c)
+{
+    nasmc_firmware_state *fw = &c->state.fw;
+    int i, j;
+    memset(fw, 0, sizeof(*fw));
+    fw->accel_limit[0] = c->settings.max_accel[0];
+    fw->accel_limit[1] = c->settings.max_accel[1];
+    fw->delay = delay_setting(&c->settings);
+    /* nothing is learned before the limit detector can judge a sample */
+    fw->quiet[0] = fw->quiet[1] = NASMC_DETECT_WINDOW + 1;
+    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j)
+        for (i = 0; i < 2; ++i) {
+            fw->cand_gain[j][i] = 0.3;
+            fw->cand_cov[j][i] = 1.0;
+        }
+}
+
+void nasmc_firmware_limits_changed(nasmc_controller *c)
+{
+    nasmc_firmware_state *fw = &c->state.fw;
+    int i;
+    for (i = 0; i < 2; ++i) {
+        fw->accel_limit[i] = c->settings.max_accel[i];
+        fw->mismatch_run[i] = fw->keepup_run[i] = 0;
+        fw->run_peak[i] = 0.0;
+    }
+    if (c->settings.delay_steps != NASMC_DELAY_AUTO)
+        fw->delay = c->settings.delay_steps;
+}
+
+/* The firmware's clamps: rate from the previous applied command at the
+ * limit in effect, then magnitude. *clamped is set when they changed u. */
+static double firmware_apply(const nasmc_controller *c, int i, double u,
+                             double previous, int *clamped)
+{
+    const double step = c->state.fw.accel_limit[i] * c->settings.t0;
+    const double lim = c->settings.max_speed[i];
+    double v = nasmc_clamp(u, previous - step, previous + step);
+    v = nasmc_clamp(v, -lim, lim);
+    if (clamped) *clamped = fabs(v - u) > 1e-12;
+    return v;
+}
+
+int nasmc_firmware_in_flight(const nasmc_controller *c,
+                             double v[NASMC_MAX_DELAY_STEPS][2])
+{
+    const nasmc_firmware_state *fw = &c->state.fw;
+    const int d = fw->delay;
+    int i, j;
+    for (i = 0; i < 2; ++i) {
+        double prev = fw->applied[i];
+        for (j = 0; j < d; ++j) {
+            /* v(k+j) applies u(k+j-d) = sent[d-1-j] */
+            prev = firmware_apply(c, i, fw->sent[d - 1 - j][i], prev, NULL);
+            v[j][i] = prev;
+        }
+    }
+    return d;
+}
+
+void nasmc_firmware_commit(nasmc_controller *c, const double u[2])
+{
+    nasmc_firmware_state *fw = &c->state.fw;
+    const int d = fw->delay;
+    int i, j;
+    for (i = 0; i < 2; ++i) {
+        int clamped;
+        for (j = NASMC_MAX_DELAY_STEPS; j > 0; --j) fw->sent[j][i] = fw->sent[j - 1][i];
+        fw->sent[0][i] = u[i];
+        fw->applied[i] = firmware_apply(c, i, fw->sent[d][i], fw->applied[i], &clamped);
+        /* what the firmware did to v(k) shows in x(k+1); the regressors
+         * carry it one sample more */
+        if (clamped && fw->quiet[i] < 2) fw->quiet[i] = 2;
+        for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j)
+            fw->cand_applied[j][i] =
+                firmware_apply(c, i, fw->sent[j][i], fw->cand_applied[j][i], NULL);
+    }
+}
+
+void nasmc_firmware_stopped(nasmc_controller *c)
+{
+    nasmc_firmware_state *fw = &c->state.fw;
+    int i;
+    memset(fw->sent, 0, sizeof(fw->sent));
+    fw->resync = 1;
+    for (i = 0; i < 2; ++i) {
+        fw->quiet[i] = NASMC_MAX_DELAY_STEPS + NASMC_DETECT_WINDOW + 2;
+        fw->mismatch_run[i] = fw->keepup_run[i] = 0;
+    }
+}
+
+int nasmc_firmware_lagging(const nasmc_controller *c, int channel)
+{
+    return c->state.fw.lagging_now[channel];
+}
+
+static void push_history(nasmc_firmware_state *fw, const double x[2])
+{
+    int j, i;
+    for (i = 0; i < 2; ++i) fw->x_hist[NASMC_DETECT_WINDOW + 1][i] = fw->x_hist[NASMC_DETECT_WINDOW][i];
+    for (j = NASMC_DETECT_WINDOW; j > 0; --j)
+        for (i = 0; i < 2; ++i) {
+            fw->x_hist[j][i] = fw->x_hist[j - 1][i];
+            fw->v_hist[j][i] = fw->v_hist[j - 1][i];
+        }
+    for (i = 0; i < 2; ++i) {
+        fw->x_hist[0][i] = x[i];
+        fw->v_hist[0][i] = fw->applied[i];
+    }
+    if (fw->hist_count <= NASMC_DETECT_WINDOW) fw->hist_count++;
+}
+
+/* Compares how fast the measured speed moves with how fast the model's
+ * applied command moves, over NASMC_DETECT_WINDOW samples. A firmware
+ * limit below the one in effect makes the robot ramp at its own limit
+ * while the model ramps at ours: the gap grows and the measured
+ * acceleration stays flat. */
+static void detect_limits(nasmc_controller *c)
+{
+    const nasmc_settings *s = &c->settings;
+    nasmc_firmware_state *fw = &c->state.fw;
+    const double window = NASMC_DETECT_WINDOW * s->t0;
+    int i;
+    if (fw->hist_count <= NASMC_DETECT_WINDOW) return;
+    for (i = 0; i < 2; ++i) {
+        const double limit = fw->accel_limit[i];
+        const double a_meas = (fw->x_hist[0][i] - fw->x_hist[NASMC_DETECT_WINDOW][i]) / window;
+        const double a_meas_before =
+            (fw->x_hist[2][i] - fw->x_hist[NASMC_DETECT_WINDOW][i]) / (window - 2.0 * s->t0);
+        const double a_cmd = (fw->v_hist[0][i] - fw->v_hist[NASMC_DETECT_WINDOW][i]) / window;
+        /* the model ramps hard: a robot that follows it accelerates too */
+        const int ramping = fabs(a_cmd) >= DETECT_RAMP * limit;
+        /* a firmware ramp holds the acceleration flat; a first-order lag
+         * lets it grow towards the command's */
+        const int flat = fabs(a_meas) <= DETECT_FLAT * fabs(a_meas_before) + 0.05 * limit;
+        const int lagging = ramping && a_meas * a_cmd >= 0.0 &&
+                            fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat;
+        /* the robot follows a ramp at the limit: the firmware may allow
+         * more (one DETECT_MARGIN below the limit would fail this) */
+        const int keeping_up = fabs(a_cmd) >= 0.9 * limit &&
+                               fabs(a_meas) >= KEEPUP_SHARE * limit && a_meas * a_cmd > 0.0;
+        fw->lagging_now[i] = lagging || (ramping && a_meas * a_cmd < 0.0);
+        if (lagging) {
+            if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
+                fw->run_peak[i] = fabs(a_meas);
+            if (++fw->mismatch_run[i] >= DETECT_RUN) {
+                const double floor = DETECT_FLOOR * s->max_accel[i];
+                const double observed = DETECT_MARGIN * fw->run_peak[i];
+                const double lowered = observed > floor ? observed : floor;
+                if (lowered < limit) {
+                    /* the model ramped faster than the robot: its applied
+                     * command has run away from the firmware's, which the
+                     * measured speed shows best */
+                    int j;
+                    fw->accel_limit[i] = lowered;
+                    fw->applied[i] = fw->x_hist[0][i];
+                    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) {
+                        fw->cand_applied[j][i] = fw->x_hist[0][i];
+                        fw->sent[j][i] = fw->x_hist[0][i];
+                    }
+                    if (fw->quiet[i] < NASMC_DETECT_WINDOW + 1)
+                        fw->quiet[i] = NASMC_DETECT_WINDOW + 1;
+                }
+                fw->mismatch_run[i] = 0;
+            }
+        } else {
+            fw->mismatch_run[i] = 0;
+        }
+        fw->keepup_run[i] = keeping_up ? fw->keepup_run[i] + 1 : 0;
+        if (fw->keepup_run[i] >= KEEPUP_RUN && limit < s->max_accel[i]) {
+            const double raised = DETECT_RAISE * limit;
+            fw->accel_limit[i] = raised < s->max_accel[i] ? raised : s->max_accel[i];
+            fw->keepup_run[i] = 0;
+        }
+    }
+}
+
+/* Each candidate delay j predicts x(k) - x(k-1) = b_j (v_j(k-1) - x(k-1))
+ * with its own firmware model v_j and a gain b_j fitted online; the
+ * candidate whose a priori errors are smallest is the delay. */
+static void estimate_delay(nasmc_controller *c)
+{
+    const nasmc_settings *s = &c->settings;
+    nasmc_firmware_state *fw = &c->state.fw;
+    int i, j, best = 0;
+    if (fw->hist_count < 2) return;
+    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) {
+        double residual = 0.0;
+        for (i = 0; i < 2; ++i) {
+            const double w = 1.0 / (s->max_speed[i] * s->max_speed[i]);
+            const double z = fw->cand_applied[j][i] - fw->x_hist[1][i];
+            const double y = fw->x_hist[0][i] - fw->x_hist[1][i];
+            const double err = y - fw->cand_gain[j][i] * z;
+            const double p = fw->cand_cov[j][i];
+            const double k = p * z / (DELAY_FORGETTING + z * p * z);
+            residual += w * err * err;
+            fw->cand_gain[j][i] = nasmc_clamp(fw->cand_gain[j][i] + k * err, 0.0, 1.0);
+            fw->cand_cov[j][i] = nasmc_clamp((p - k * z * p) / DELAY_FORGETTING, 1e-6, 1e3);
+        }
+        fw->cand_residual[j] = DELAY_FORGETTING * fw->cand_residual[j] + residual;
+        if (!isfinite(fw->cand_residual[j])) fw->cand_residual[j] = 0.0;
+    }
+    /* while the robot does not follow the firmware model, no candidate
+     * can be judged */
+    if (s->delay_steps != NASMC_DELAY_AUTO || fw->lagging_now[0] || fw->lagging_now[1])
+        return;
+    for (j = 1; j <= NASMC_MAX_DELAY_STEPS; ++j)
+        if (fw->cand_residual[j] < fw->cand_residual[best]) best = j;
+    if (best == fw->delay) {
+        fw->candidate_count = 0;
+        return;
+    }
+    if (best == fw->delay_candidate) {
+        fw->candidate_count++;
+    } else {
+        fw->delay_candidate = best;
+        fw->candidate_count = 1;
+    }
+    if (fw->candidate_count >= DELAY_CONFIRM &&
+        fw->cand_residual[best] * DELAY_MARGIN < fw->cand_residual[fw->delay]) {
+        /* one sample at a time: a misjudged transient costs one step of
+         * prediction, and a real change is followed within seconds */
+        const int d = fw->delay + (best > fw->delay ? 1 : -1);
+        fw->delay = d;
+        best = d;
+        fw->candidate_count = 0;
+        /* the regressors of the old delay are wrong for a few samples */
+        for (i = 0; i < 2; ++i)
+            if (fw->quiet[i] < best + 2) fw->quiet[i] = best + 2;
+    }
+}
+
+void nasmc_firmware_observe(nasmc_controller *c, const double x[2], int learn[2])
+{
+    nasmc_firmware_state *fw = &c->state.fw;
+    int i, j;
+    if (fw->resync) {
+        /* After a stop of unknown length the firmware's setpoint is best
+         * known from the speed it drives: the history restarts there. */
+        for (i = 0; i < 2; ++i) {
+            fw->applied[i] = nasmc_clamp(x[i], -c->settings.max_speed[i],
+                                         c->settings.max_speed[i]);
+            for (j = 0; j <= NASMC_DETECT_WINDOW + 1; ++j) fw->x_hist[j][i] = x[i];
+            for (j = 0; j <= NASMC_DETECT_WINDOW; ++j) {
+                fw->v_hist[j][i] = fw->applied[i];
+            }
+        }
+        for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j)
+            for (i = 0; i < 2; ++i) fw->cand_applied[j][i] = fw->applied[i];
+        fw->hist_count = 1;
+        fw->resync = 0;
+    } else {
+        push_history(fw, x);
+        if (c->settings.detect_limits) detect_limits(c);
+        estimate_delay(c);
+    }
+    for (i = 0; i < 2; ++i) {
+        learn[i] = fw->quiet[i] == 0 && !nasmc_firmware_lagging(c, i);
+        if (fw->quiet[i] > 0) fw->quiet[i]--;
+    }
+}
