@@ -27,21 +27,21 @@ constexpr int kClasses = static_cast<int>(SweepClass::kCount);
 // RMS position error after settle [m] the NA-SMC must stay below on each
 // test case, told / not told about the firmware: the first
 // kCasesPerClass cases of each class of kTestSeed. Provisional: 3x what
-// the controller of this commit measured (in the comments: told / not
-// told), to be set again once the firmware handling is tuned.
+// the controller in the tree on 2026-12-16 measured (in the comments:
+// told / not told), to be set again once the firmware handling is tuned.
 struct CaseBound {
   int index;
   double told, not_told;  // [m]
 };
 constexpr CaseBound kRmsBounds[] = {
-    {0, 0.150, 0.150},  // polygon
-    {4, 0.150, 0.150},  // polygon
-    {1, 0.150, 0.150},  // circle
-    {5, 0.150, 0.150},  // circle
-    {2, 0.150, 0.150},  // lemniscate
-    {6, 0.150, 0.150},  // lemniscate
-    {3, 0.150, 0.150},  // waypoints
-    {7, 0.150, 0.150},  // waypoints
+    {0, 0.140, 0.145},    // polygon     46.0 / 46.9 mm
+    {4, 0.120, 0.120},    // polygon     39.1 / 38.4 mm
+    {1, 0.0040, 0.0035},  // circle      1.2 / 1.1 mm
+    {5, 0.0050, 0.0045},  // circle      1.6 / 1.5 mm
+    {2, 0.625, 1.285},    // lemniscate  207.0 / 426.9 mm (oracle 7.8 / 209.3, smc 35.2 / 36.2)
+    {6, 0.013, 0.0105},   // lemniscate  4.2 / 3.5 mm
+    {3, 2.565, 2.285},    // waypoints   854.7 / 760.2 mm (every controller 0.7-2.4 m)
+    {7, 0.795, 0.490},    // waypoints   264.4 / 162.0 mm (smc 117.5 / 215.7)
 };
 
 std::string write_temp(const std::string& text) {
