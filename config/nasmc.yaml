@@ -9,7 +9,8 @@ sample_time: 0.1           # T0 [s], (1)-(2); Pioneer packets come at 10 Hz
 control_point_offset: 0.2  # a [m], control point ahead of the wheel axle, (1)
 
 kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
-  gain: [0.2, 0.2]         # k_x, k_y [-], in (0, 1]; 0.2 closes 20 % of the error per sample
+  gain: [0.15, 0.15]       # k_x, k_y [-], in (0, 1]; 0.15 closes 15 % of the error per sample
+                           # (chosen on the sweep's tuning seed 1: bench/results/sweep.md)
   saturation: [0.05, 0.05] # b_x, b_y [m]: at most 5 cm of correction per sample (0.5 m/s)
   design_accel: [1.0, 5.0] # [m/s^2, rad/s^2]: the accelerations gain and saturation are for. With a
                            # lower limit in effect (told or observed) both scale by sqrt(min ratio):
@@ -26,16 +27,20 @@ delay_steps: auto          # command delay of the robot [samples]: auto (estimat
                            # between commands and measured speeds) or a whole number 0..4
 
 governor:                  # reference governor: slows the reference's clock when the robot cannot
-                           # keep up (saturated commands, growing error), catches up afterwards
-  enabled: true
+                           # keep up (saturated commands, growing error), catches up afterwards.
+                           # Off by default: on the sweep (bench/results/sweep.md) the lag it builds
+                           # costs more against the time-stamped reference than the corners it eases
+  enabled: false
   min_rate: 0.5            # slowest clock rate [-], in [0.05, 1]
   max_rate: 1.25           # catch-up rate [-], in [1, 4]
   max_lag: 2.0             # the clock is never more than this behind time [s]
 
 sliding:                   # surface (6)-(7) and reaching law (11)
   lambda: [1.66, 1.66]     # lambda_i [1/s], integral weight of S; rho = lambda T0 - 1
-  alpha: [3.5, 3.5]        # alpha_i [1/s] of A, alpha T0 <= 1; with the robust term
-                           # S(k+1) ~ (1 - alpha T0 - kappa sqrt(1 + 2 alpha T0)) S(k) = 0.52 S(k) here
+  alpha: [2.0, 2.0]        # alpha_i [1/s] of A; the code takes alpha T0 <= 1 (the paper's |alpha| <= 1
+                           # with T0 = 1); with the robust term S(k+1) ~ (1 - alpha T0 -
+                           # kappa sqrt(1 + 2 alpha T0)) S(k) = 0.68 S(k) here: slow enough for a
+                           # delay of 3 samples and firmware ramps (chosen on the sweep's seed 1)
   eta: [0.01, 0.01]        # eta_i [m/s^2, rad/s^2]: eta T0 sign(S) term
   boundary_layer: [0.0, 0.0] # [m/s, rad/s]; 0 = sign(S) as in the paper, > 0 = S/phi saturated
 
@@ -60,8 +65,10 @@ adaptation:                # (17)-(19), (28)-(30)
   gamma_f: 0.2             # gamma_1 [-] of (28), law gradient only
   gamma_g: 0.5             # gamma_2 [1/(m/s)] of (29), law gradient only
   gamma_delta: 0.0001      # gamma_3 [-] of (30). Small: with f and g fitted, little is left for Wdelta
-  g_init: [1.95, 1.95]     # g_hat(0) [-]: above any Pioneer's T0/theta1 (0.19-0.73), so the first
-                           # commands are gentle; the fit brings it down within seconds
+  g_init: [1.0, 1.0]       # g_hat(0) [-]: with f_structure relative, the share of the gap v - x the
+                           # speed closes in a sample; 1 (all of it) is above any Pioneer's T0/theta1
+                           # (0.19-0.73), so the first commands are gentle and the rollout across the
+                           # delay never overshoots the command; the fit brings it down within seconds
   rls_forgetting: 0.96     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10; follows load changes
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
@@ -77,7 +84,8 @@ projection:                # compact set chi_W of Sec. 4.3
   bound_delta: 1.0         # sigma_delta: ||Wdelta_i|| <= bound_delta [m/s]
   g_min: 0.05              # g_hat_i >= g_min > 0 keeps the sign of g and u bounded; below the slowest
                            # robot's T0/theta1 (Pioneer 3DX without laser at 2.5x load: 0.075)
-  g_max: 2.0               # g_hat_i <= g_max
+  g_max: 1.0               # g_hat_i <= g_max: a speed that closes more than the whole gap to the command
+                           # in one sample would overshoot it; no velocity-controlled robot does
 
 # RBF layers (14): phi over x_bar = [x(k), x(k-1), x_ref(k+1), u(k-1)],
 # psi over S_bar = [S(k), S(k-1), x_ref(k+1), u(k-1)]; inputs are divided

@@ -479,6 +479,7 @@ TEST(ControllerStep, LeastSquaresStepMatchesHandArithmetic) {
   s.rls_forgetting = 0.9;
   s.rls_initial_covariance = 2.0;
   s.rls_max_trace = 1e6;
+  s.g_max = 2.0;  // room above g_init for the update
   nasmc_controller c = make_controller(s);
   // Step k-1 as the state remembers it.
   const double phi[NASMC_NEURONS] = {0.5, 0.25, 0.125, 0.1, 0.05};

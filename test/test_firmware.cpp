@@ -90,7 +90,10 @@ struct ClosedLoop {
 TEST(LimitDetector, FindsAFirmwareLimitItWasNotTold) {
   for (int id = 0; id < NASMC_ROBOT_COUNT; ++id) {
     const nasmc_settings s = controller_defaults();
-    ClosedLoop run(s, robot(static_cast<nasmc_robot_id>(id), 0.3, 5.0, 1), pentagon(0.2));
+    // 0.4 m behind a path at 0.3 m/s: the start needs the acceleration
+    nasmc_plant_settings ps = robot(static_cast<nasmc_robot_id>(id), 0.3, 5.0, 1);
+    ps.initial_pose[0] = -0.4;
+    ClosedLoop run(s, ps, pentagon(0.3));
     double g_lowest = 1e9;
     nasmc_output last{};
     run.steps(50, [&](long, const nasmc_output& out) {
@@ -191,7 +194,8 @@ TEST(DelayEstimate, AFixedDelayIsKept) {
 // rate stays in [min_rate, max_rate], and the lag is made up after the
 // corner.
 TEST(Governor, LagIsBoundedAndMadeUp) {
-  const nasmc_settings s = controller_defaults();
+  nasmc_settings s = controller_defaults();
+  s.governor_enabled = 1;
   nasmc_trajectory corners = pentagon(0.5);
   corners.size = 4.0;  // 8 s a side: time to make up each corner's lag
   ClosedLoop run(s, robot(NASMC_ROBOT_P3DX_WITH_LASER, 0.3, 1.745, 1), corners);
@@ -215,8 +219,7 @@ TEST(Governor, LagIsBoundedAndMadeUp) {
 }
 
 TEST(Governor, OffLeavesTheClockAlone) {
-  nasmc_settings s = controller_defaults();
-  s.governor_enabled = 0;
+  nasmc_settings s = controller_defaults();  // off by default
   ClosedLoop run(s, robot(NASMC_ROBOT_P3DX_WITH_LASER, 0.3, 1.745, 1), pentagon(0.5));
   run.steps(400, [&](long, const nasmc_output& out) {
     EXPECT_EQ(out.reference_rate, 1.0);

@@ -4,7 +4,8 @@
  *
  *   NASMC_NASMC     neuro-adaptive sliding mode control, eqs. (6)-(19),
  *                   (28)-(30), (46): the paper's controller
- *   NASMC_SMC       the same law with adaptation off (paper Figs. 4-5)
+ *   NASMC_SMC       the same law without learning, with the nominal
+ *                   robot's f and g (nominal_theta)
  *   NASMC_PID       a discrete PID on each speed channel
  *   NASMC_KINEMATIC x_ref sent to the robot as it is
  *   NASMC_ORACLE    eq. (13) with the true plant's f and g, plus the robust
@@ -51,58 +52,114 @@
  *   delta_hat
  *
  * Causal order of one NA-SMC step k (all inside nasmc_controller_step):
- *  1. r(k) from the base pose; x_ref(k) from (3) with r_ref(k), r_ref(k+1).
- *  2. Pose k+1 predicted by (1) with the measured x(k) and no slip;
- *     x_ref(k+1) from (3) at that pose with r_ref(k+1), r_ref(k+2).
- *  3. e(k) (5) and S(k) (6) from the integral of e(0..k-1).
+ *  0. The firmware model (see "What the robot applied" below) takes x(k):
+ *     the limit detector and the delay estimate update, and the sample is
+ *     judged fit to teach each channel or not.
+ *  1-2. With a command delay d, u(k) meets the robot at k+d: the speeds
+ *     x_hat(k+1..k+d) are rolled out from the measured x(k) with the
+ *     controller's own model and the commands in flight v(k..k+d-1), the
+ *     pose with (1) (no slip); x_ref(k+d) from (3) at the predicted pose
+ *     with r_ref(k+d), r_ref(k+d+1), and x_ref(k+d+1) one sample on
+ *     (nasmc_input.ref carries r_ref up to k+d+2; beyond ref_count it is
+ *     extrapolated). With d = 0 this is (3) at the measured pose and at the
+ *     pose (1) predicts. out.x_ref and out.e are those of k+d; out.pose_error
+ *     is the measured r~(k).
+ *  3. e = x_hat(k+d) - x_ref(k+d) (5) and S (6) from the integral of e.
  *  4. Adaptation in practical form: the first measurement that shows the
- *     effect of u(k-1) is x(k), so every update uses the regressors of
- *     step k-1. The error signal s_i(k) is S_i(k) as printed, or with
+ *     effect of v(k-1), the command the firmware applied in k-1 -> k, is
+ *     x(k), so every update uses the regressors of step k-1 (measured, not
+ *     predicted). The error signal s_i(k) is S_i(k) as printed, or with
  *     adaptation_signal = NASMC_ADAPT_PREDICTION the one-step prediction
- *     error r_i(k) = x_i(k) - x_hat_i(k), x_hat(k) = f_hat + g_hat u +
- *     delta_hat of step k-1 with the command actually sent: by (27) r is
- *     the approximation error W~_g u + W~_f phi + W~_delta psi + eps alone,
+ *     error r_i(k) = x_i(k) - x_hat_i(k), x_hat(k) = f_hat + g_hat v(k-1) +
+ *     delta_hat of step k-1: by (27) r is the approximation error alone,
  *     without the designed decay of S and the jumps of x_ref at corners.
  *     adaptation_law = NASMC_LAW_GRADIENT, (28)-(30):
  *       W_fi     += gamma_1 s_i(k) phi(x_bar(k-1))
- *       g_hat_i  += gamma_2 s_i(k) u_i(k-1)
+ *       g_hat_i  += gamma_2 s_i(k) q_g
  *       W_deltai += gamma_3 s_i(k) psi(S_bar(k-1))
  *     adaptation_law = NASMC_LAW_RLS (default): [W_fi, g_hat_i] is the
  *     exponentially weighted least squares fit of x_i(k) on the regressor
- *     q = [phi(x_bar(k-1)), u_i(k-1)], updated from r_i(k):
+ *     q = [phi(x_bar(k-1)), q_g], updated from r_i(k):
  *       K = P q / (mu + q^T P q),  [W_fi, g_hat_i] += K r_i(k),
  *       P = (P - K q^T P) / mu,    trace(P) capped at rls_max_trace,
- *     and W_deltai by (30) as above. The gradient law moves the weights
- *     along one regressor at a time, so with the strongly correlated
- *     Gaussian features it learns f and g slowly and trades one for the
- *     other; least squares decorrelates them and needs no step size. The
- *     Lyapunov argument (31)-(48) covers the gradient law only.
+ *     and W_deltai by (30) as above. q_g = v_i(k-1), or v_i(k-1) - x_i(k-1)
+ *     with f_structure = NASMC_F_RELATIVE (default). The gradient law
+ *     moves the weights along one regressor at a time, so with the strongly
+ *     correlated Gaussian features it learns f and g slowly and trades one
+ *     for the other; least squares decorrelates them and needs no step
+ *     size. The Lyapunov argument (31)-(48) covers the gradient law only.
  *     Then W_fi, W_deltai *= 1 - leakage, and projection onto chi_W.
  *     The five wide Gaussians are nearly collinear over the operating
  *     range, so the fit needs large weights of opposite signs, and noise
  *     walks the weights along the combinations that leave f_hat unchanged;
- *     the leakage stops that walk (10^7-step soak) and moves f_hat by
- *     sigma |W^T phi| per step, far below the fit's own corrections.
- *     A gradient update driven by S skips a
- *     channel whose command was clipped at k-1 (the law did not get the
- *     command it asked for); updates driven by r do not, since x_hat used
- *     the command as sent. No update after a rejected input or when the
- *     input asks to freeze adaptation.
- *  5. Regressors of step k: x_bar(k) = [x(k), x(k-1), x_ref(k+1), u(k-1)],
- *     S_bar(k) = [S(k), S(k-1), x_ref(k+1), u(k-1)] (u(k-1) in place of the
- *     printed u(k), which does not exist yet).
+ *     the leakage stops that walk (10^7-step soak).
+ *  5. Regressors of step k+d: x_bar = [x_hat(k+d), x_hat(k+d-1),
+ *     x_ref(k+d+1), v(k+d-1)], S_bar = [S, S(-1), x_ref(k+d+1), v(k+d-1)]
+ *     (the applied command of the previous sample in place of the printed
+ *     u(k), which does not exist yet).
  *  6. Control law (16) with (17)-(19) and u_Delta of (46) times
  *     kappa_Delta: at kappa_Delta = 1, Delta ~ |S| sqrt(1 + 2 alpha T0)
  *     makes S overshoot zero every sample (S(k+1) ~ -0.38 S(k) at
- *     alpha T0 = 0.2), which a one-sample command delay or the rate limit
- *     turns into an oscillation.
- *  7. Limits: rate (max_accel T0) then magnitude (max_speed); the sliding
- *     integral skips e(k) on a clipped channel (anti-windup).
+ *     alpha T0 = 0.2), which a command delay or the rate limit turns into
+ *     an oscillation.
+ *  7. Limits: rate from v(k+d-1), the command the firmware will be at when
+ *     u(k) arrives, at the limit in effect; rate from u(k-1) as sent at the
+ *     configured max_accel (a hard bound on the commands themselves; after
+ *     a stop, from zero); magnitude (max_speed). A clipped channel does not
+ *     integrate e (anti-windup), nor does one whose robot lags the model.
+ *  8. Reference governor (governor_enabled): when commands are clipped
+ *     while the pose error grows (and exceeds 3 cm) for 3 samples, the rate
+ *     of the reference clock drops by 0.1 a sample towards governor_min_rate;
+ *     afterwards it rises to governor_max_rate until the lag is made up. The
+ *     lag stays in [0, governor_max_lag]; the caller evaluates r_ref at
+ *     t - out.reference_lag, spaced out.reference_rate T0.
  *
- * Baseline details. PID: integral over i < k with the same anti-windup,
+ * What the robot applied (the firmware model, firmware.c). The firmware
+ * applies v(k) = u(k-d), rate limited from v(k-1) at the acceleration
+ * limit in effect and clipped to max_speed; the core keeps the commands in
+ * flight and v, and uses v wherever the paper has u: in the regressors,
+ * the one-step prediction, both laws and the rollout across the delay.
+ * Samples that teach nothing (learn = 0 for the channel):
+ *  - the first NASMC_DETECT_WINDOW + 1 after reset, before the limit
+ *    detector can judge a sample;
+ *  - two after the model's firmware clamped a command (v != u(k-d): the
+ *    model's limit may be the wrong one);
+ *  - d + 2 after a rejected input (its zero goes to the firmware like any
+ *    command, which ramps down to it at its limit) and 11 after
+ *    nasmc_controller_notify_stopped (the robot was sent zero for an
+ *    unknown time: the model restarts from the measured speed);
+ *  - d + 2 after the delay estimate changed;
+ *  - those in which the robot lags the model: the model's applied command
+ *    ramps at half the limit or more over NASMC_DETECT_WINDOW samples while
+ *    the measured speed moves 1.6 times slower with a flat acceleration (a
+ *    firmware ramp; a first-order lag's acceleration grows towards the
+ *    command's), or moves the other way.
+ * Such samples do not wind up S either (anti-windup, step 7).
+ * Limits it was not told (detect_limits): five lagging samples in a row
+ * lower the limit in effect to 1.15 times the fastest acceleration seen in
+ * them (never below 0.3 max_accel), set NASMC_STATUS_LIMIT_OBSERVED and
+ * restart the model's applied command from the measured speed; five
+ * samples in which the robot follows a ramp at the limit in effect (0.9 of
+ * it or more) raise it by 10 %, up to max_accel.
+ * Delay (delay_steps = NASMC_DELAY_AUTO): every candidate j = 0..4 keeps
+ * its own firmware model v_j and fits dx = b_j (v_j(k-1) - x(k-1)) by
+ * scalar least squares (forgetting 0.99); the candidate with the smallest
+ * a priori errors, 1.5 times smaller than the current one's for 30 samples
+ * in a row (samples in which the robot lags do not count), moves the
+ * estimate one sample towards it. It starts at 1 (a Pioneer's command
+ * takes effect one or two packets later).
+ * Kinematic gains: with a limit in effect below kinematic_design_accel,
+ * gain and saturation of (3) scale by sqrt(min ratio over the channels).
+ *
+ * Baseline details. Every controller gets the same firmware model, delay
+ * predictor (its own model: the nominal robot for smc, pid and kinematic,
+ * theta_hat for adaptive, the true one for the oracle), limits and
+ * anti-windup. SMC: (16) with the nominal robot's f and g of (2), no
+ * learning. PID: integral over i < k with the same anti-windup,
  * derivative 0 on the first step. ADAPTIVE: dv_c/dt is the forward
  * difference (x_ref(k+1) - x_ref(k))/T0; theta_hat is updated after the
- * command, skipped when a channel was clipped or adaptation is frozen,
+ * command, skipped when a channel was clipped, a sample may not teach
+ * (the firmware model, above) or adaptation is frozen,
  * and th1, th2 are floored at 0.01 s. out.s is 0 for PID, KINEMATIC and
  * ADAPTIVE; NASMC_STATUS_ADAPTATION_FROZEN is set on every step without a
  * weight update (every step of a non-learning controller).

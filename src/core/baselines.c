@@ -77,7 +77,7 @@ void nasmc_after_limit_adaptive(nasmc_controller *c,
     double *th = c->state.theta_hat;
     double g[2][6];
     int j;
-    if (ctx->freeze || clipped[0] || clipped[1]) return;
+    if (ctx->freeze || clipped[0] || clipped[1] || !ctx->learn[0] || !ctx->learn[1]) return;
     adaptive_regressor(s, ctx, g);
     /* d theta/dt = Gamma (G^T (v_c - v) - L theta), Euler over T0 */
     for (j = 0; j < 6; ++j) {

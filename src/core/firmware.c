@@ -24,7 +24,7 @@
  * the window). */
 #define DETECT_MARGIN 1.15
 /* The limit in effect never drops below this share of max_accel. */
-#define DETECT_FLOOR 0.05
+#define DETECT_FLOOR 0.3
 /* Samples of pushing at the limit with the robot keeping up before the
  * limit in effect is raised by DETECT_RAISE. */
 #define KEEPUP_RUN 5

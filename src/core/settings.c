@@ -70,7 +70,7 @@ void nasmc_settings_default(nasmc_settings *s)
     s->t0 = 0.1;
     s->a = 0.2;
     for (i = 0; i < 2; ++i) {
-        s->kinematic.gain[i] = 0.2;
+        s->kinematic.gain[i] = 0.15;
         s->kinematic.saturation[i] = 0.05;
     }
     s->kinematic.t0 = s->t0;
@@ -84,14 +84,14 @@ void nasmc_settings_default(nasmc_settings *s)
     s->max_accel[1] = 5.0;
     s->delay_steps = NASMC_DELAY_AUTO;
     s->detect_limits = 1;
-    s->governor_enabled = 1;
+    s->governor_enabled = 0;
     s->governor_min_rate = GOVERNOR_MIN_RATE;
     s->governor_max_rate = GOVERNOR_MAX_RATE;
     s->governor_max_lag = GOVERNOR_MAX_LAG;
 
     for (i = 0; i < 2; ++i) {
         s->lambda[i] = 1.66;
-        s->alpha[i] = 3.5;
+        s->alpha[i] = 2.0;
         s->eta[i] = 0.01;
         s->boundary_layer[i] = 0.0;
         s->robust_max[i] = 0.05;
@@ -111,9 +111,9 @@ void nasmc_settings_default(nasmc_settings *s)
     s->bound_f = 50.0;
     s->bound_delta = 1.0;
     s->g_min = 0.05;
-    s->g_max = 2.0;
-    s->g_init[0] = 1.95;
-    s->g_init[1] = 1.95;
+    s->g_max = 1.0;
+    s->g_init[0] = 1.0;
+    s->g_init[1] = 1.0;
     s->rls_forgetting = RLS_FORGETTING;
     s->rls_initial_covariance = RLS_P0;
     s->rls_max_trace = RLS_MAX_TRACE;

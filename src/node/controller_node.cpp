@@ -636,7 +636,14 @@ void ControllerNode::control_period() {
   std::memset(&in, 0, sizeof in);
   std::memcpy(in.pose, latest_.pose, sizeof in.pose);
   std::memcpy(in.speed, latest_.speed, sizeof in.speed);
-  nasmc_trajectory_references(&trajectory_, tau, t0, in.ref);
+  // r_ref(k) .. r_ref(k+d+2) on the reference clock, spaced at its rate:
+  // the core reads as far ahead as the command delay needs.
+  const double ref_rate =
+      std::isfinite(last_output_.reference_rate) && last_output_.reference_rate > 0
+          ? last_output_.reference_rate
+          : 1.0;
+  nasmc_trajectory_samples(&trajectory_, tau, ref_rate * t0, in.ref, NASMC_REF_SAMPLES);
+  in.ref_count = NASMC_REF_SAMPLES;
   // The robot has been sent zero since the last step: the rate limit ramps
   // from there and no weight update is taken with the stale regressors.
   if (resume_pending_) nasmc_controller_notify_stopped(&controller_);
