@@ -34,14 +34,16 @@ struct CaseBound {
   double told, not_told;  // [m]
 };
 constexpr CaseBound kRmsBounds[] = {
-    {0, 0.140, 0.145},    // polygon     46.0 / 46.9 mm
-    {4, 0.120, 0.120},    // polygon     39.1 / 38.4 mm
-    {1, 0.0040, 0.0035},  // circle      1.2 / 1.1 mm
-    {5, 0.0050, 0.0045},  // circle      1.6 / 1.5 mm
-    {2, 0.625, 1.285},    // lemniscate  207.0 / 426.9 mm (oracle 7.8 / 209.3, smc 35.2 / 36.2)
-    {6, 0.013, 0.0105},   // lemniscate  4.2 / 3.5 mm
-    {3, 2.565, 2.285},    // waypoints   854.7 / 760.2 mm (every controller 0.7-2.4 m)
-    {7, 0.795, 0.490},    // waypoints   264.4 / 162.0 mm (smc 117.5 / 215.7)
+    // 1.5x the RMS measured with the defaults tuned on seed 1 (told / not told)
+    {0, 0.064, 0.065},    // polygon     42.8 / 43.6 mm
+    {4, 0.054, 0.052},    // polygon     35.7 / 34.7 mm
+    {1, 0.0020, 0.0020},  // circle      1.3 / 1.3 mm
+    {5, 0.0027, 0.0026},  // circle      1.8 / 1.7 mm
+    {2, 0.192, 0.0057},   // lemniscate  128.2 / 3.8 mm (told at 0.32 m/s^2, the loaded robot
+                          // makes the detector lower the limit towards its floor, 0.3 of that)
+    {6, 0.0074, 0.0059},  // lemniscate  4.9 / 3.9 mm
+    {3, 0.692, 0.641},    // waypoints   461.4 / 427.0 mm (turns out of reach at its limits)
+    {7, 0.120, 0.116},    // waypoints   80.1 / 77.2 mm
 };
 
 std::string write_temp(const std::string& text) {

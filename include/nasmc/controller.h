@@ -137,7 +137,8 @@
  * Such samples do not wind up S either (anti-windup, step 7).
  * Limits it was not told (detect_limits): five lagging samples in a row
  * lower the limit in effect to 1.15 times the fastest acceleration seen in
- * them (never below 0.3 max_accel), set NASMC_STATUS_LIMIT_OBSERVED and
+ * them (never below detect_floor nor 0.3 max_accel), set
+ * NASMC_STATUS_LIMIT_OBSERVED and
  * restart the model's applied command from the measured speed; five
  * samples in which the robot follows a ramp at the limit in effect (0.9 of
  * it or more) raise it by 10 %, up to max_accel.
@@ -285,6 +286,9 @@ typedef struct {
     int delay_steps;
     int detect_limits;   /* nonzero: lower max_accel in effect when the
                             robot is seen accelerating more slowly */
+    double detect_floor[2]; /* the detector never lowers the limit in
+                               effect below this [m/s^2, rad/s^2] (nor
+                               below 0.3 max_accel) */
 
     /* Reference governor: the caller advances the reference's clock by
      * out.reference_rate T0 per sample. */

@@ -192,7 +192,12 @@ static void detect_limits(nasmc_controller *c)
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
                 fw->run_peak[i] = fabs(a_meas);
             if (++fw->mismatch_run[i] >= DETECT_RUN) {
-                const double floor = DETECT_FLOOR * s->max_accel[i];
+                const double relative_floor = DETECT_FLOOR * s->max_accel[i];
+                const double floor_wanted =
+                    relative_floor > s->detect_floor[i] ? relative_floor : s->detect_floor[i];
+                /* a floor above max_accel would raise the limit */
+                const double floor =
+                    floor_wanted < s->max_accel[i] ? floor_wanted : s->max_accel[i];
                 const double observed = DETECT_MARGIN * fw->run_peak[i];
                 const double lowered = observed > floor ? observed : floor;
                 if (lowered < limit) {

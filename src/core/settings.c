@@ -84,6 +84,8 @@ void nasmc_settings_default(nasmc_settings *s)
     s->max_accel[1] = 5.0;
     s->delay_steps = NASMC_DELAY_AUTO;
     s->detect_limits = 1;
+    s->detect_floor[0] = 0.25;
+    s->detect_floor[1] = 1.5;
     s->governor_enabled = 0;
     s->governor_min_rate = GOVERNOR_MIN_RATE;
     s->governor_max_rate = GOVERNOR_MAX_RATE;
@@ -263,6 +265,10 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                 (s->delay_steps >= 0 && s->delay_steps <= NASMC_MAX_DELAY_STEPS),
             "delay_steps must be auto or in [0, %d] (got %d)", NASMC_MAX_DELAY_STEPS,
             s->delay_steps);
+    for (i = 0; i < 2; ++i)
+        REQUIRE(isfinite(s->detect_floor[i]) && s->detect_floor[i] >= 0.0 &&
+                    s->detect_floor[i] <= 1e4,
+                "limits.detect_floor[%d] must be in [0, 1e4] (got %g)", i, s->detect_floor[i]);
     REQUIRE(s->detect_limits == 0 || s->detect_limits == 1,
             "limits.detect must be 0 or 1 (got %d)", s->detect_limits);
     REQUIRE(s->governor_enabled == 0 || s->governor_enabled == 1,

@@ -103,6 +103,7 @@ void ControllerNode::init() {
   if (nasmc_controller_init(&controller_, &settings, &info) != NASMC_OK)
     throw nasmc::ConfigError(std::string("controller settings: ") + info.message);
   reference_clock_ = ReferenceClock(settings.t0);
+  warn_if_too_fast("~trajectory");
   for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = settings.max_accel[i];
   last_output_.delay_steps = settings.delay_steps < 0 ? 0 : settings.delay_steps;
   last_output_.reference_rate = 1.0;
@@ -542,6 +543,15 @@ void ControllerNode::on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
     control_period();
 }
 
+// A reference faster than the robot may go is followed, but the error it
+// costs is no controller's fault: say so, naming the value and the limit.
+void ControllerNode::warn_if_too_fast(const std::string& what) const {
+  const std::string problem =
+      nasmc::trajectory_speed_problem(trajectory_, controller_.settings.max_speed);
+  if (!problem.empty())
+    ROS_WARN("%s cannot be tracked within the limits: %s", what.c_str(), problem.c_str());
+}
+
 void ControllerNode::on_reference_path(const nav_msgs::Path::ConstPtr& msg) {
   nasmc_trajectory t;
   std::string error;
@@ -551,6 +561,7 @@ void ControllerNode::on_reference_path(const nav_msgs::Path::ConstPtr& msg) {
     return;
   }
   trajectory_ = t;
+  warn_if_too_fast("the reference path");
   // The path's stamps are its time law from now on: its own clock from 0.
   reference_clock_.reset();
   ROS_INFO("following a %d-pose reference path over %.2f s", t.waypoint_count,

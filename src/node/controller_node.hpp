@@ -74,6 +74,7 @@ class ControllerNode {
 
   void on_odometry(const nav_msgs::Odometry::ConstPtr& msg);
   void on_reference_path(const nav_msgs::Path::ConstPtr& msg);
+  void warn_if_too_fast(const std::string& what) const;
   void on_timer(const ros::TimerEvent& event);
   void on_path_timer(const ros::TimerEvent&);
   void control_period();

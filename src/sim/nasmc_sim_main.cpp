@@ -23,8 +23,9 @@ namespace {
 
 // A controller as the simulator names it: a type plus, for the NA-SMC, the
 // form of f_hat ("nasmc_plain" is (17) as printed) or the learning law
-// ("nasmc_gradient" is (28)-(30) as printed, with gamma_3 = 0.1 and
-// g_hat(0) = 1 in place of the least squares law's 1e-4 and 1.95).
+// ("nasmc_gradient" is (28)-(30) as printed, with gamma_3 = 0.1 in place
+// of the least squares law's 1e-4, g_hat multiplying u as in (18):
+// f_structure increment, g_hat in [g_min, 2]).
 struct Variant {
   std::string label;
   nasmc_controller_type type;
@@ -208,6 +209,8 @@ int main(int argc, char** argv) {
       if (v.gradient) {
         s.adaptation_law = NASMC_LAW_GRADIENT;
         s.gamma_delta = 0.1;
+        s.f_structure = NASMC_F_INCREMENT;
+        s.g_max = 2.0;
         s.g_init[0] = s.g_init[1] = 1.0;
       }
       if (csv) csv->set_label(v.label);
