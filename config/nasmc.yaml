@@ -15,6 +15,9 @@ kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
   design_accel: [1.0, 5.0] # [m/s^2, rad/s^2]: the accelerations gain and saturation are for. With a
                            # lower limit in effect (told or observed) both scale by sqrt(min ratio):
                            # at a Pioneer's 0.3 m/s^2 and 1.745 rad/s^2, 0.55 of the values above
+  design_gain: 0.2         # [-]: the speed loop's g = T0/theta1 they are for (the NA-SMC's g_hat, the
+                           # model g of the others): a slower robot (theta1 > 0.5 s, a heavy load)
+                           # scales them by sqrt(g / 0.2) as well (chosen on the sweep's seed 1)
 
 limits:                    # applied to x_ref and to the command u
   max_speed: [0.75, 1.745] # [m/s, rad/s]: 0.75 m/s, 100 deg/s

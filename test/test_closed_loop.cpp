@@ -97,7 +97,7 @@ TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
 // The firmware-like scenarios (config/scenarios/firmware: limits of
 // 0.3-0.5 m/s^2, delays of 1-2, told and not told): no limit cycle, and the
 // NA-SMC within 1.6x of the oracle and of the best peer. Measured worst:
-// 1.54x both, on the square not told, whose 90 degree turns are too short
+// 1.52x both, on the square not told, whose 90 degree turns are too short
 // for the detector to find the 1.745 rad/s^2 firmware ramp (smc, which
 // settles on a delay of 2 there, happens to cover it).
 TEST(ClosedLoop, FirmwareScenariosHoldThePath) {

@@ -39,6 +39,7 @@ nasmc_settings default_settings(nasmc_controller_type type) {
   s.delay_steps = 0;
   s.detect_limits = 0;
   s.governor_enabled = 0;
+  s.kinematic_design_gain = 1e-3;  // nor the kinematic gains' scaling
   return s;
 }
 

@@ -150,7 +150,9 @@
  * estimate one sample towards it. It starts at 1 (a Pioneer's command
  * takes effect one or two packets later).
  * Kinematic gains: with a limit in effect below kinematic_design_accel,
- * gain and saturation of (3) scale by sqrt(min ratio over the channels).
+ * or a robot slower than kinematic_design_gain (the controller's g_hat or
+ * model g per channel), gain and saturation of (3) scale by sqrt(smallest
+ * ratio).
  *
  * Baseline details. Every controller gets the same firmware model, delay
  * predictor (its own model: the nominal robot for smc, pid and kinematic,
@@ -276,6 +278,9 @@ typedef struct {
      * square root of the smallest ratio, so the pose loop stays slower
      * than what the robot can deliver. */
     double kinematic_design_accel[2]; /* [m/s^2, rad/s^2] */
+    /* ... and the speed loop's g = T0/theta1 they are meant for (the
+     * model's g_hat, or its g): a slower robot scales them the same way */
+    double kinematic_design_gain;
 
     /* Limits of the robot, applied to x_ref and to u. */
     double max_speed[2]; /* [m/s, rad/s] */

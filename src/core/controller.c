@@ -560,6 +560,22 @@ static void predict(nasmc_controller *c, const nasmc_input *in,
         const double r = st->fw.accel_limit[i] / s->kinematic_design_accel[i];
         if (r < ratio) ratio = r;
     }
+    {
+        /* a sluggish robot (a small g = T0/theta1, or a heavy load) needs a
+         * slower pose loop too: the same scaling by g / design_gain */
+        double g[2];
+        if (s->type == NASMC_NASMC) {
+            g[0] = st->w_g[0];
+            g[1] = st->w_g[1];
+        } else {
+            const nasmc_kappa kappa = known_kappa(c);
+            nasmc_dynamics_g(&kappa, g);
+        }
+        for (i = 0; i < 2; ++i) {
+            const double r = g[i] / s->kinematic_design_gain;
+            if (r < ratio) ratio = r;
+        }
+    }
     if (ratio < 1.0) {
         const double scale = sqrt(ratio);
         for (i = 0; i < 2; ++i) {

@@ -77,6 +77,7 @@ void nasmc_settings_default(nasmc_settings *s)
     s->kinematic.a = s->a;
     s->kinematic_design_accel[0] = 1.0;
     s->kinematic_design_accel[1] = 5.0;
+    s->kinematic_design_gain = 0.2;
 
     s->max_speed[0] = 0.75;
     s->max_speed[1] = 1.745;
@@ -213,6 +214,9 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
             "control_point_offset must be in [0.01, 2] m (got %g)", s->a);
     /* Upper bounds are far beyond any robot; they keep products such as
      * gamma * S * phi and 1/g_hat finite whatever the file says. */
+    REQUIRE(isfinite(s->kinematic_design_gain) && s->kinematic_design_gain > 0.0 &&
+                s->kinematic_design_gain <= 1e3,
+            "kinematic.design_gain must be in (0, 1e3] (got %g)", s->kinematic_design_gain);
     REQUIRE(in_range(s->g_min, 1e-3, 1e3),
             "projection.g_min must be in [1e-3, 1e3] (got %g)", s->g_min);
     REQUIRE(in_range(s->g_max, s->g_min, 1e3) && s->g_max > s->g_min,
