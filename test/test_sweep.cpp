@@ -34,16 +34,15 @@ struct CaseBound {
   double told, not_told;  // [m]
 };
 constexpr CaseBound kRmsBounds[] = {
-    // 1.5x the RMS measured with the defaults tuned on seed 1 (told / not told)
-    {0, 0.064, 0.065},    // polygon     42.8 / 43.6 mm
-    {4, 0.054, 0.052},    // polygon     35.7 / 34.7 mm
+    // about 1.5x the RMS measured with the defaults tuned on seed 1 (told / not told)
+    {0, 0.064, 0.065},    // polygon     42.8 / 44.9 mm
+    {4, 0.054, 0.052},    // polygon     35.7 / 35.6 mm
     {1, 0.0020, 0.0020},  // circle      1.3 / 1.3 mm
     {5, 0.0027, 0.0026},  // circle      1.8 / 1.7 mm
-    {2, 0.192, 0.0057},   // lemniscate  128.2 / 3.8 mm (told at 0.32 m/s^2, the loaded robot
-                          // makes the detector lower the limit towards its floor, 0.3 of that)
-    {6, 0.0074, 0.0059},  // lemniscate  4.9 / 3.9 mm
-    {3, 0.692, 0.641},    // waypoints   461.4 / 427.0 mm (turns out of reach at its limits)
-    {7, 0.120, 0.116},    // waypoints   80.1 / 77.2 mm
+    {2, 0.0060, 0.0057},  // lemniscate  4.0 / 3.7 mm
+    {6, 0.0074, 0.0059},  // lemniscate  4.9 / 4.2 mm
+    {3, 0.692, 0.641},    // waypoints   459.7 / 439.0 mm (turns out of reach at its limits)
+    {7, 0.120, 0.116},    // waypoints   80.3 / 77.3 mm
 };
 
 std::string write_temp(const std::string& text) {

@@ -586,6 +586,8 @@ static void predict(nasmc_controller *c, const nasmc_input *in,
     point[0] = in->pose[0] + s->a * cos(in->pose[2]);
     point[1] = in->pose[1] + s->a * sin(in->pose[2]);
     point[2] = in->pose[2];
+    /* the error the user sees is r~(k), measured now, whatever d is */
+    for (i = 0; i < 2; ++i) out->pose_error[i] = in->ref[0][i] - point[i];
     for (i = 0; i < 2; ++i) {
         x[i] = in->speed[i];
         x_prev[i] = st->x_prev[i];
@@ -608,17 +610,7 @@ static void predict(nasmc_controller *c, const nasmc_input *in,
     reference_ahead(in, d + 1, r1);
     reference_ahead(in, d + 2, r2);
     nasmc_kinematic_control_cs(&kin, point, cos(point[2]), sin(point[2]), r0, r1,
-                               ctx->x_ref, d == 0 ? out->pose_error : NULL);
-    if (d > 0) {
-        /* the error the user sees is the one measured now */
-        double measured[3], x_unused[2];
-        measured[0] = in->pose[0] + s->a * cos(in->pose[2]);
-        measured[1] = in->pose[1] + s->a * sin(in->pose[2]);
-        measured[2] = in->pose[2];
-        nasmc_kinematic_control_cs(&kin, measured, cos(measured[2]),
-                                   sin(measured[2]), in->ref[0], in->ref[1], x_unused,
-                                   out->pose_error);
-    }
+                               ctx->x_ref, NULL);
     point_step(s->a, s->t0, point, x, point_next);
     nasmc_kinematic_control_cs(&kin, point_next, cos(point_next[2]),
                                sin(point_next[2]), r1, r2, ctx->x_ref_next, NULL);
