@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(NASMC_BUILD_NODE "Build the ROS node, the simulated robot and the rostests" ON)
+option(NASMC_TEST_REAL_DRIVER "Rostests against RosAria and AMRISim (scripts/install-pioneer-stack)" ON)
 option(NASMC_BUILD_TELEMETRY "Build the LCM telemetry" ON)
 option(NASMC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(NASMC_SANITIZE)

@@ -7,6 +7,7 @@ set(NASMC_NODE_WARNINGS -Wall -Wextra -Wshadow)
 # Pure conversions: no ROS runtime, unit-tested without a roscore.
 add_library(nasmc_node_support
   src/node/odometry_input.cpp
+  src/node/odometry_reset.cpp
   src/node/urdf_geometry.cpp
   src/node/weights_file.cpp
   src/node/param_conversion.cpp
@@ -62,6 +63,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_node_support
     test/ros/test_odometry_input.cpp
+    test/ros/test_odometry_reset.cpp
     test/ros/test_urdf_geometry.cpp
     test/ros/test_weights_file.cpp
     test/ros/test_reference_path.cpp
@@ -93,6 +95,18 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/sim_firmware_limits.test DEPENDENCIES pioneer_sim_node)
   add_rostest(test/ros/p2os_limits.test DEPENDENCIES nasmc_node
     ${PROJECT_NAME}_generate_messages_py)
+
+  # Against the real driver stack (scripts/install-pioneer-stack): RosAria on
+  # AMRISim's emulated Pioneer firmware, in real time. Without the stack they
+  # fail, naming the script; -DNASMC_TEST_REAL_DRIVER=OFF leaves them out.
+  if(NASMC_TEST_REAL_DRIVER)
+    foreach(amrisim_test amrisim_driver amrisim_pentagon amrisim_circle)
+      add_rostest(test/ros/amrisim/${amrisim_test}.test DEPENDENCIES nasmc_node
+        ${PROJECT_NAME}_generate_messages_py)
+    endforeach()
+  else()
+    message(STATUS "nasmc: rostests against RosAria and AMRISim left out (NASMC_TEST_REAL_DRIVER=OFF)")
+  endif()
 
   # Fault injection and the LCM security test (test/ros/faults/): each test
   # starts, kills and restarts the nodes itself and owns or follows a fast

@@ -10,6 +10,15 @@ trigger: timer             # timer: a ros::Timer at T0 (ROS time, so /clock unde
                            #   message arrives (at most one step per T0/2), the timer then only
                            #   watches for stale odometry. Lower latency when odometry comes at T0.
 autostart: true            # run from start-up; false: zero command until ~start is called
+on_odometry_reset: stop    # a pose jump in the odometry (a restarted driver starts over at the
+                           #   origin): the new odometry frame is mapped onto the old one either
+                           #   way, so the reference keeps its place relative to the robot;
+                           #   stop: zero command, ~state FAULT_POSE_JUMP, ERROR, until ~start;
+                           #   reanchor: a WARN, and tracking goes on. ~state, the travelled path
+                           #   and telemetry are in the old frame from then on
+odometry_jump_distance: 0.3 # [m] a jump: consecutive poses farther apart than this plus what the
+                           #   last measured speed covers over their gap (at most 1 s)
+odometry_jump_angle: 0.5   # [rad] likewise for the heading
 report_period: 0.0         # [s] wall period of the timing report (loop period, lateness,
                            #   odometry-to-command latency); 0 = only at shutdown
 

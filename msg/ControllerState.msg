@@ -17,6 +17,7 @@ uint8 FAULT_NO_ODOMETRY = 1
 uint8 FAULT_STALE = 2        # newest odometry older than ~odom_timeout
 uint8 FAULT_NON_FINITE = 3   # newest message carried NaN or Inf
 uint8 FAULT_BACKWARDS = 4    # newest message stamped before the previous one
+uint8 FAULT_POSE_JUMP = 5    # stopped: the odometry jumped (driver restart?) until ~start
 uint8 odometry_fault
 
 string controller            # nasmc_controller_type_name of the dynamic controller

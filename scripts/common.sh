@@ -3,6 +3,10 @@
 NASMC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 NASMC_WS="${NASMC_WS:-$NASMC_ROOT/.ws}"
 NASMC_JOBS="${NASMC_JOBS:-$(nproc)}"
+# The Pioneer driver stack (scripts/install-pioneer-stack): sources and builds,
+# and RosAria's catkin workspace, which nasmc's workspace overlays when present.
+NASMC_PIONEER_DIR="${NASMC_PIONEER_DIR:-$NASMC_ROOT/.pioneer}"
+NASMC_PIONEER_WS="${NASMC_PIONEER_WS:-$NASMC_ROOT/.ws-pioneer}"
 
 # Builds the package (and, with "tests", every test target) in $NASMC_WS.
 # Extra arguments after "tests" go to CMake.
@@ -11,9 +15,24 @@ nasmc_build() {
   shift || true
   mkdir -p "$NASMC_WS/src"
   ln -sfn "$NASMC_ROOT" "$NASMC_WS/src/nasmc"
+  local force=()
+  if [ -f "$NASMC_PIONEER_WS/devel/setup.bash" ]; then
+    # Overlay RosAria's workspace so that rosaria is a package of this one's
+    # environment; a workspace configured without it is configured again.
+    local nounset=0
+    [[ $- == *u* ]] && nounset=1
+    set +u
+    # shellcheck disable=SC1091
+    source "$NASMC_PIONEER_WS/devel/setup.bash"
+    [ "$nounset" = 1 ] && set -u
+    if [ -f "$NASMC_WS/devel/_setup_util.py" ] &&
+       ! grep -qF "$NASMC_PIONEER_WS/devel" "$NASMC_WS/devel/_setup_util.py"; then
+      force=(--force-cmake)
+    fi
+  fi
   (
     cd "$NASMC_WS"
-    catkin_make -j"$NASMC_JOBS" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+    catkin_make "${force[@]}" -j"$NASMC_JOBS" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
       -DCMAKE_BUILD_TYPE=Release "$@" >"$NASMC_WS/build.log" 2>&1 || {
       tail -n 60 "$NASMC_WS/build.log"
       echo "build failed: full log in $NASMC_WS/build.log" >&2

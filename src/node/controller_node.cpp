@@ -24,7 +24,8 @@ namespace {
 // the controller settings that share the namespace.
 std::vector<std::string> node_parameter_names() {
   std::vector<std::string> names = {
-      "odom_timeout", "trigger", "autostart", "report_period", "trajectory",
+      "odom_timeout", "trigger", "autostart", "on_odometry_reset",
+      "odometry_jump_distance", "odometry_jump_angle", "report_period", "trajectory",
       "reference_path_duration", "travelled_path_stride",
       "travelled_path_max", "weights_file", "initial_weights_file",
       "use_robot_description", "robot_description_param", "base_frame",
@@ -72,6 +73,17 @@ void ControllerNode::init() {
     throw std::invalid_argument("~trigger must be 'timer' or 'odometry', not '" +
                                 trigger + "'");
   pnh_.param("autostart", autostart_, true);
+  std::string on_reset;
+  pnh_.param<std::string>("on_odometry_reset", on_reset, "stop");
+  if (!parse_on_odometry_reset(on_reset, &on_odometry_reset_))
+    throw std::invalid_argument("~on_odometry_reset must be 'stop' or 'reanchor', not '" +
+                                on_reset + "'");
+  pnh_.param("odometry_jump_distance", jump_limits_.distance, 0.3);
+  pnh_.param("odometry_jump_angle", jump_limits_.angle, 0.5);
+  if (!(jump_limits_.distance > 0) || !std::isfinite(jump_limits_.distance) ||
+      !(jump_limits_.angle > 0) || !std::isfinite(jump_limits_.angle))
+    throw std::invalid_argument(
+        "~odometry_jump_distance [m] and ~odometry_jump_angle [rad] must be finite and > 0");
   pnh_.param<std::string>("weights_file", weights_file_, "");
   if (weights_file_.empty()) weights_file_ = default_weights_path();
   pnh_.param<std::string>("initial_weights_file", initial_weights_file_, "");
@@ -116,6 +128,10 @@ void ControllerNode::init() {
            "~weights_file = '%s', ~initial_weights_file = '%s'",
            odom_timeout_, trigger.c_str(), autostart_ ? "true" : "false",
            weights_file_.c_str(), initial_weights_file_.c_str());
+  ROS_INFO("  odometry jumps beyond %.3f m / %.3f rad (past what the last speed "
+           "explains): ~on_odometry_reset = %s",
+           jump_limits_.distance, jump_limits_.angle,
+           on_odometry_reset_name(on_odometry_reset_));
   ROS_INFO("  limits in effect at start: %s",
            describe_limits(limits_in_effect_).c_str());
   ROS_INFO("  loop: ros::Timer at T0 = %.4f s on %s time",
@@ -508,17 +524,25 @@ void ControllerNode::on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
       convert_odometry(*msg, geometry_.axle_offset, now.toSec(),
                        have_odometry_ ? latest_.stamp : -1.0, &sample);
   switch (verdict) {
-    case OdometryVerdict::kAccepted:
+    case OdometryVerdict::kAccepted: {
+      const OdometrySample raw = sample;
       if (have_odometry_) {
         odometry_period_.add(sample.stamp - latest_.stamp);
         if (!latest_used_ && running_) ++odometry_skipped_;
+        const OdometryJump jump =
+            OdometryAnchor::check(last_driver_pose_, latest_.stamp, latest_.speed,
+                                  raw.pose, raw.stamp, jump_limits_);
+        if (jump.jumped) on_odometry_jump(jump, raw.pose);
       }
+      anchor_.apply(raw.pose, sample.pose);
+      std::memcpy(last_driver_pose_, raw.pose, sizeof last_driver_pose_);
       latest_ = sample;
       have_odometry_ = true;
       latest_receipt_wall_ = wall_now();
       latest_used_ = false;
       if (!msg->header.frame_id.empty()) frame_id_ = msg->header.frame_id;
       break;
+    }
     case OdometryVerdict::kDuplicate:
       return;  // same sample again: nothing new, nothing wrong
     case OdometryVerdict::kNonFinite:
@@ -541,6 +565,32 @@ void ControllerNode::on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
       (last_step_stamp_ < 0 ||
        sample.stamp - last_step_stamp_ >= 0.5 * controller_.settings.t0))
     control_period();
+}
+
+// A restarted driver's odometry starts over (RosAria: at the origin). The
+// robot did not move: the new frame is mapped onto the old one, so the
+// reference stays where it was relative to the robot, and with "stop" the
+// robot also waits for ~start.
+void ControllerNode::on_odometry_jump(const OdometryJump& jump, const double driver_pose[3]) {
+  ++odometry_resets_;
+  anchor_.reanchor(latest_.pose, driver_pose);
+  resume_pending_ = true;  // the driver starts from rest
+  const bool stop = on_odometry_reset_ == OnOdometryReset::kStop;
+  char what[256];
+  std::snprintf(what, sizeof what,
+                "odometry jumped %.3f m and %.3f rad in %.3f s (limits ~odometry_jump_distance "
+                "%.3f m, ~odometry_jump_angle %.3f rad past the last speed): a driver restart? "
+                "Odometry is mapped onto the old frame (reset %llu)",
+                jump.distance, jump.angle, jump.gap, jump_limits_.distance, jump_limits_.angle,
+                static_cast<unsigned long long>(odometry_resets_));
+  if (stop && running_) {
+    running_ = false;
+    stopped_by_jump_ = true;
+    publish_zero();
+    ROS_ERROR("%s; stopped (~on_odometry_reset stop): call ~start to go on", what);
+  } else {
+    ROS_WARN("%s; %s", what, stop ? "not running" : "tracking goes on (~on_odometry_reset reanchor)");
+  }
 }
 
 // A reference faster than the robot may go is followed, but the error it
@@ -602,6 +652,7 @@ void ControllerNode::control_period() {
   const double t0 = controller_.settings.t0;
   if (!running_) {
     state.mode = nasmc::ControllerState::MODE_IDLE;
+    if (stopped_by_jump_) state.odometry_fault = nasmc::ControllerState::FAULT_POSE_JUMP;
   } else if (!have_odometry_) {
     state.mode = nasmc::ControllerState::MODE_WAITING;
     state.odometry_fault = nasmc::ControllerState::FAULT_NO_ODOMETRY;
@@ -833,6 +884,7 @@ bool ControllerNode::on_start(std_srvs::Trigger::Request&,
     running_ = true;
     resume_pending_ = true;
   }
+  stopped_by_jump_ = false;
   res.success = true;
   res.message = "running at trajectory time " +
                 std::to_string(reference_clock_.time()) + " s";

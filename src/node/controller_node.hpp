@@ -24,6 +24,7 @@
 #include "nasmc/trajectory.h"
 #include "drive_limits.hpp"
 #include "odometry_input.hpp"
+#include "odometry_reset.hpp"
 #include "reference_clock.hpp"
 #include "timing_stats.hpp"
 #include "urdf_geometry.hpp"
@@ -73,6 +74,7 @@ class ControllerNode {
   void call_enable_motors();
 
   void on_odometry(const nav_msgs::Odometry::ConstPtr& msg);
+  void on_odometry_jump(const OdometryJump& jump, const double driver_pose[3]);
   void on_reference_path(const nav_msgs::Path::ConstPtr& msg);
   void warn_if_too_fast(const std::string& what) const;
   void on_timer(const ros::TimerEvent& event);
@@ -145,6 +147,12 @@ class ControllerNode {
   RunningStats odometry_period_;   // header stamp interval of accepted samples
   double last_now_ = -1;           // ROS time last seen [s]
   uint64_t time_jumps_ = 0;        // ROS time went backwards
+  double last_driver_pose_[3] = {0, 0, 0};  // newest pose as the driver gave it
+  OdometryAnchor anchor_;          // driver frame -> the frame of the reference
+  OdometryJumpLimits jump_limits_;
+  OnOdometryReset on_odometry_reset_ = OnOdometryReset::kStop;
+  uint64_t odometry_resets_ = 0;
+  bool stopped_by_jump_ = false;   // stopped by a jump until ~start
 
   // Run state.
   bool running_ = false;

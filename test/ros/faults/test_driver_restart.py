@@ -14,9 +14,13 @@ The node steps on each odometry message (~trigger odometry): this test's
 which with the timer trigger would make the tracking error of a run depend
 on that phase. Staleness is still detected by the node's timer.
 
-The restarted driver starts from the pose the old one reported last (its
-~initial_pose): a driver that reset its odometry to the origin would be a
-pose jump, which is not what this case is about."""
+In the first case the restarted driver starts from the pose the old one
+reported last (its ~initial_pose). In the second it starts over at the
+origin, as RosAria does: a pose jump. With ~on_odometry_reset reanchor the
+node maps the new odometry frame onto the old one and tracks on: no lunge
+(no command beyond the limits, the error stays small) and tracking within
+the same bound. (The stop mode is tested through RosAria itself, in
+test/ros/amrisim/test_amrisim_driver.py.)"""
 import math
 import signal
 import sys
@@ -125,6 +129,65 @@ class DriverRestart(unittest.TestCase):
                                     first_moving[1:]))
         self.assertGreater(n_after, 150)
         self.assertLess(rms_before, 0.05)
+        self.assertLess(rms_after, 0.05)
+
+    def test_driver_restarts_at_the_origin(self):
+        rospy.init_node('driver_restart_test')
+        max_speed, max_accel, t0 = faultlib.limits()
+        clock = faultlib.ClockDriver(start=1.0, step=0.01, real_time_factor=5.0)
+        rec = faultlib.Recorder('/RosAria/cmd_vel', '/nasmc_node/state',
+                                '/RosAria/pose')
+        sim_params = {'scenario_file': SCENARIO, 'publish_clock': False}
+        sim = faultlib.start_simulator('RosAria', sim_params)
+        node = faultlib.start_controller(
+            remaps={'odom': '/RosAria/pose', 'cmd_vel': '/RosAria/cmd_vel'},
+            params={'trigger': 'odometry', 'on_odometry_reset': 'reanchor'})
+        try:
+            self.assertTrue(faultlib.wait_for(
+                lambda: any(s.trajectory_time >= 30.0 for s in rec.snapshot()[1]),
+                60), 'the node did not track for 30 s:\n' + node.text()[-3000:])
+            rms_before, _, _ = faultlib.rms_error(rec.snapshot()[1], 10, 30)
+            sim.send(signal.SIGKILL)
+            sim.wait()
+            killed_at = clock.time()
+            last = rec.snapshot()[2][-1][1].pose.pose.position
+            self.assertTrue(clock.wait_until(killed_at + 2.0))
+            sim_params['initial_pose'] = [0.0, 0.0, 0.0]
+            restarted_at = clock.time()
+            sim = faultlib.start_simulator('RosAria', sim_params)
+            self.assertTrue(faultlib.wait_for(
+                lambda: any(o[1].header.stamp.to_sec() > restarted_at
+                            for o in rec.snapshot()[2]), 30),
+                'the restarted driver sent no odometry')
+            first_new = min(o[1].header.stamp.to_sec() for o in rec.snapshot()[2]
+                            if o[1].header.stamp.to_sec() > restarted_at)
+            self.assertTrue(clock.wait_until(first_new + 30.0, 90))
+        finally:
+            code = node.stop()
+            sim.stop()
+            clock.close()
+        commands, states, _ = rec.snapshot()
+        text = node.text()
+        self.assertEqual(0, code, text[-3000:])
+        self.assertGreater(math.hypot(last.x, last.y), 0.5,
+                           'the robot was too near the origin for a jump to show')
+        self.assertIn('odometry jumped', text)
+        self.assertIn('tracking goes on (~on_odometry_reset reanchor)', text)
+        after = [s for s in states if s.header.stamp.to_sec() >= first_new and
+                 s.mode == s.MODE_RUNNING]
+        self.assertTrue(after and after[0].header.stamp.to_sec() - first_new <= 1.0,
+                        'not running within 1 s of the restart')
+        worst = max(s.position_error for s in after)
+        self.assertLess(worst, 0.1, 'a lunge: the error reached %.3f m' % worst)
+        problems = faultlib.command_violations(commands, max_speed, max_accel, t0)
+        self.assertEqual([], problems[:10])
+        traj_at_restart = after[0].trajectory_time
+        rms_after, max_after, n_after = faultlib.rms_error(
+            states, traj_at_restart + 10, traj_at_restart + 30)
+        print('restart at the origin from (%.2f, %.2f): error after it at most %.4f m; '
+              'RMS before %.4f m, after %.4f m (%d steps)'
+              % (last.x, last.y, worst, rms_before, rms_after, n_after))
+        self.assertGreater(n_after, 150)
         self.assertLess(rms_after, 0.05)
 
 
