@@ -57,6 +57,8 @@ install(TARGETS nasmc_node_support
 install(TARGETS nasmc_node pioneer_sim_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# AMRISim headless, for launch/amrisim.launch.
+install(PROGRAMS scripts/nasmc-amrisim DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -39,6 +39,8 @@
   <arg name="firmware_max_accel" default=""/>
   <arg name="firmware_max_decel" default=""/>
   <arg name="read_driver_limits" default="true"/>
+  <!-- false: the launch leaves nasmc_node out (a test or a bench starts its own). -->
+  <arg name="controller" default="true"/>
   <arg name="frame_prefix" default="$(eval '' if ns == '/' else ns.strip('/') + '/')"/>
 
   <param if="$(arg fast)" name="/use_sim_time" value="true"/>
@@ -67,7 +69,7 @@
     </node>
   </group>
 
-  <include file="$(find nasmc)/launch/nasmc.launch">
+  <include if="$(arg controller)" file="$(find nasmc)/launch/nasmc.launch">
     <arg name="driver" value="rosaria"/>
     <arg name="read_driver_limits" value="$(arg read_driver_limits)"/>
     <arg name="ns" value="$(arg ns)"/>

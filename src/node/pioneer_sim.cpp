@@ -77,6 +77,10 @@ void PioneerSim::init() {
   firmware_ = flash_;
 
   pnh_.param("cmd_timeout", cmd_timeout_, 0.6);
+  read_vector(pnh_, "command_quantum", command_quantum_, 2);
+  for (int i = 0; i < 2; ++i)
+    if (!(std::isfinite(command_quantum_[i]) && command_quantum_[i] >= 0))
+      throw std::invalid_argument("~command_quantum must be two numbers >= 0");
   pnh_.param("motors_enabled", motors_enabled_, true);
   pnh_.param("publish_clock", publish_clock_, false);
   pnh_.param("real_time_factor", real_time_factor_, 1.0);
@@ -98,9 +102,10 @@ void PioneerSim::init() {
         "~wheel_radius and ~track_width must be > 0");
 
   ROS_INFO("pioneer_sim: T0 %.3f s, theta [%g %g %g %g %g %g], bias [%g %g], "
-           "cmd timeout %.2f s, %s", s.t0, s.theta.theta[0], s.theta.theta[1],
-           s.theta.theta[2], s.theta.theta[3], s.theta.theta[4],
-           s.theta.theta[5], s.speed_bias[0], s.speed_bias[1], cmd_timeout_,
+           "cmd timeout %.2f s, commands in steps of %g m/s and %g rad/s, %s",
+           s.t0, s.theta.theta[0], s.theta.theta[1], s.theta.theta[2],
+           s.theta.theta[3], s.theta.theta[4], s.theta.theta[5], s.speed_bias[0],
+           s.speed_bias[1], cmd_timeout_, command_quantum_[0], command_quantum_[1],
            publish_clock_ ? "publishing /clock" : "timer-driven");
   ROS_INFO("pioneer_sim: firmware accel %g m/s^2, decel %g m/s^2, rot accel "
            "%g rad/s^2, rot decel %g rad/s^2; speed limits %g m/s, %g rad/s",
@@ -193,6 +198,7 @@ void PioneerSim::step_and_publish(const ros::Time& stamp) {
   double command[2];
   watchdog_command(last_command_, last_command_time_, stamp.toSec(),
                    cmd_timeout_, motors_enabled_, command);
+  quantize_command(command_quantum_, command);
   plant_step(command);
   nasmc_odometry odom;
   nasmc_plant_measure(&plant_, &odom);

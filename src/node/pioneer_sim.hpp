@@ -74,6 +74,7 @@ class PioneerSim {
   double last_command_time_ = -1e9;
   bool motors_enabled_ = true;
   double cmd_timeout_ = 0.6;
+  double command_quantum_[2] = {0.001, 0.017453292519943295};  // 1 mm/s, 1 deg/s
 
   bool publish_clock_ = false;
   double real_time_factor_ = 1.0;

@@ -20,6 +20,12 @@ void plant_command_leaving(const nasmc_plant& p, const double command[2],
   }
 }
 
+void quantize_command(const double quantum[2], double command[2]) {
+  for (int i = 0; i < 2; ++i)
+    if (quantum[i] > 0 && std::isfinite(command[i]))
+      command[i] = quantum[i] * std::round(command[i] / quantum[i]);
+}
+
 void apply_firmware_rates(const FirmwareLimits& limits, const double command[2],
                           nasmc_plant* p) {
   double leaving[2];

@@ -67,3 +67,21 @@ TEST(SimFirmware, RampsUpAtAccelAndDownAtDecel) {
   nasmc_plant_step(&p, stop);
   EXPECT_NEAR(0.3 - 0.6 * t0, p.applied[0], 1e-12);
 }
+
+TEST(SimFirmware, CommandsReachTheFirmwareInWholeMillimetresAndDegreesPerSecond) {
+  const double quantum[2] = {0.001, M_PI / 180};
+  double c[2] = {0.2004, 0.2};  // 0.2 rad/s = 11.46 deg/s
+  nasmc_node::quantize_command(quantum, c);
+  EXPECT_NEAR(0.200, c[0], 1e-12);
+  EXPECT_NEAR(11 * M_PI / 180, c[1], 1e-12);
+  const double coarse[2] = {0.25, 0.5};  // exact halves: away from zero
+  double halves[2] = {-0.625, 1.25};
+  nasmc_node::quantize_command(coarse, halves);
+  EXPECT_EQ(-0.75, halves[0]);
+  EXPECT_EQ(1.5, halves[1]);
+  const double off[2] = {0, 0};
+  double kept[2] = {0.12345, -0.6789};
+  nasmc_node::quantize_command(off, kept);
+  EXPECT_EQ(0.12345, kept[0]);
+  EXPECT_EQ(-0.6789, kept[1]);
+}

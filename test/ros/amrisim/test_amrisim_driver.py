@@ -20,10 +20,17 @@ One session, in order (each step is a test; they share the processes):
                0.6 s command watchdog stops the robot.
   telemetry    the LCM log of the whole session (lcm-logger beside the node)
                has contiguous sequence numbers from 0, one per step.
+  shutdown     SIGINT to scripts/nasmc-amrisim (what roslaunch sends) ends
+               AMRISim, which ignores it itself: the port closes, no AMRISim
+               process is left and its temporary folder (the Stage world
+               file in it) is gone.
 """
 import math
 import os
+import re
+import shutil
 import signal
+import subprocess
 import sys
 import tempfile
 import time
@@ -83,6 +90,7 @@ class AmrisimDriver(unittest.TestCase):
     def tearDownClass(cls):
         amrisimlib.stop_all(S.node, S.rosaria, S.amrisim)
         S.logger.stop(signal.SIGINT)
+        shutil.rmtree(S.workdir, ignore_errors=True)
 
     def logged(self, node, text):
         return any(name == node and text in msg for name, msg in list(S.logs))
@@ -221,6 +229,23 @@ class AmrisimDriver(unittest.TestCase):
         self.assertGreaterEqual(len(sequences), steps - 5)
         print('telemetry: %d events, contiguous, for %d steps on ~state (torn tail %d bytes)'
               % (len(sequences), steps, tail))
+
+    def test_7_shutdown(self):
+        match = re.search(r'ready on port \d+ \(.*pid (\d+), temporary folder (\S+)\)',
+                          S.amrisim.text())
+        self.assertTrue(match, S.amrisim.text()[-2000:])
+        pid, folder = int(match.group(1)), match.group(2)
+        self.assertTrue(os.path.exists(os.path.join(
+            folder, 'AMRISim-stage_world-%d.world' % pid)), 'no world file where expected')
+        amrisimlib.stop_all(S.rosaria)
+        S.rosaria = None
+        self.assertEqual(0, S.amrisim.stop(signal.SIGINT, timeout=10.0), S.amrisim.text()[-2000:])
+        S.amrisim = None
+        self.assertFalse(amrisimlib.port_open(PORT), 'AMRISim still listens on %d' % PORT)
+        left = subprocess.run(['pgrep', '-f', 'AMRISim.* -p %d ' % PORT],
+                              stdout=subprocess.PIPE).stdout.decode().split()
+        self.assertEqual([], left, 'AMRISim processes left')
+        self.assertFalse(os.path.exists(folder), 'temporary folder %s left' % folder)
 
 
 if __name__ == '__main__':
