@@ -45,6 +45,7 @@ add_library(nasmc_core
   src/core/kinematic.c
   src/core/rbf.c
   src/core/controller.c
+  src/core/sliding.c
   src/core/baselines.c
   src/core/firmware.c
   src/core/settings.c
@@ -136,6 +137,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_model.cpp
     test/test_kinematic.cpp
     test/test_controller.cpp
+    test/test_controller_api.cpp
     test/test_plant_trajectory.cpp
     test/reference_eigen.cpp)
   target_include_directories(test_core PRIVATE test ${EIGEN3_INCLUDE_DIR})

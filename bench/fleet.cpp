@@ -88,10 +88,8 @@ int main(int argc, char** argv) {
         nasmc_odometry od;
         nasmc_plant_measure(&rb.plant, &od);
         nasmc_input in;
-        std::memcpy(in.pose, od.pose, sizeof(in.pose));
-        std::memcpy(in.speed, od.speed, sizeof(in.speed));
-        in.freeze_adaptation = 0;
-        nasmc_trajectory_references(&trajectory, k * 0.1, 0.1, in.ref);
+        nasmc_input_fill(&in, od.pose, od.speed, &trajectory, nasmc_plant_time(&rb.plant),
+                         rb.controller.settings.t0);
         nasmc_output out;
         nasmc_controller_step(&rb.controller, &in, &out);
         nasmc_plant_step(&rb.plant, out.u);

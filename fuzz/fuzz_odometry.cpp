@@ -235,11 +235,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     previous_ns = stamp_ns;
 
     nasmc_input in;
-    std::memset(&in, 0, sizeof in);
-    std::memcpy(in.pose, sample.pose, sizeof in.pose);
-    std::memcpy(in.speed, sample.speed, sizeof in.speed);
-    nasmc_trajectory_references(&trajectory, static_cast<double>(steps) * t0, t0,
-                                in.ref);
+    nasmc_input_fill(&in, sample.pose, sample.speed, &trajectory,
+                     static_cast<double>(steps) * t0, t0);
     nasmc_output out;
     nasmc_controller_step(&controller, &in, &out);
     ++steps;

@@ -81,10 +81,8 @@ void run_accepted(const nasmc::Scenario& sc, const nasmc_settings& settings) {
   for (int k = 0; k < 50; ++k) {
     nasmc_odometry odom;
     nasmc_plant_measure(&plant, &odom);
-    nasmc_input in{};
-    for (int i = 0; i < 3; ++i) in.pose[i] = odom.pose[i];
-    for (int i = 0; i < 2; ++i) in.speed[i] = odom.speed[i];
-    for (int i = 0; i < 3; ++i) nasmc_trajectory_eval(&sc.trajectory, (k + i) * t0, in.ref[i]);
+    nasmc_input in;
+    nasmc_input_fill(&in, odom.pose, odom.speed, &sc.trajectory, k * t0, t0);
     fz_step_checked(&c, &m, &in, &out);
     nasmc_plant_step(&plant, out.u);
   }

@@ -61,10 +61,7 @@ long allocations_during_run(nasmc_controller_type type) {
     nasmc_odometry od;
     nasmc_plant_measure(&p, &od);
     nasmc_input in;
-    std::memset(&in, 0, sizeof(in));
-    std::memcpy(in.pose, od.pose, sizeof(in.pose));
-    std::memcpy(in.speed, od.speed, sizeof(in.speed));
-    nasmc_trajectory_references(&tr, k * kT0, kT0, in.ref);
+    nasmc_input_fill(&in, od.pose, od.speed, &tr, k * kT0, kT0);
     nasmc_output out;
     nasmc_controller_step(&c, &in, &out);
     nasmc_plant_step(&p, out.u);

@@ -107,11 +107,7 @@ nasmc_trajectory circle() {
 nasmc_input make_input(const nasmc_odometry& o, const nasmc_trajectory& t,
                        long k) {
   nasmc_input in;
-  std::memset(&in, 0, sizeof in);
-  for (int i = 0; i < 3; ++i) in.pose[i] = o.pose[i];
-  for (int i = 0; i < 2; ++i) in.speed[i] = o.speed[i];
-  for (int j = 0; j < 3; ++j) nasmc_trajectory_eval(&t, (k + j) * kT0, in.ref[j]);
-  in.freeze_adaptation = 0;
+  nasmc_input_fill(&in, o.pose, o.speed, &t, k * kT0, kT0);
   return in;
 }
 
@@ -139,7 +135,7 @@ struct Loop {
       nasmc_plant_measure(&plant, &o);
       nasmc_input in = make_input(o, traj, k);
       if (edit) edit(k, in);
-      if (feed_oracle) nasmc_controller_set_oracle_theta(&ctl, &plant.theta_now);
+      if (feed_oracle) nasmc_controller_set_oracle_theta(&ctl, &plant.theta_now, nullptr);
       nasmc_output out;
       nasmc_controller_step(&ctl, &in, &out);
       if (visit) visit(k, in, out);

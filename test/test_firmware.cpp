@@ -66,12 +66,8 @@ struct ClosedLoop {
       nasmc_odometry o;
       nasmc_plant_measure(&plant, &o);
       nasmc_input in;
-      std::memset(&in, 0, sizeof in);
-      std::memcpy(in.pose, o.pose, sizeof in.pose);
-      std::memcpy(in.speed, o.speed, sizeof in.speed);
-      nasmc_trajectory_samples(&traj, k * kT0 - lag, rate * kT0, in.ref, NASMC_REF_SAMPLES);
-      in.ref_count = NASMC_REF_SAMPLES;
-      nasmc_controller_set_oracle_theta(&ctl, &plant.theta_now);
+      nasmc_input_fill(&in, o.pose, o.speed, &traj, k * kT0 - lag, rate * kT0);
+      nasmc_controller_set_oracle_theta(&ctl, &plant.theta_now, nullptr);
       nasmc_output out;
       nasmc_controller_step(&ctl, &in, &out);
       lag = out.reference_lag;

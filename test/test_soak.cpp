@@ -118,10 +118,7 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
     nasmc_odometry odom;
     nasmc_plant_measure(&plant, &odom);
     nasmc_input in;
-    std::memset(&in, 0, sizeof(in));
-    std::memcpy(in.pose, odom.pose, sizeof(in.pose));
-    std::memcpy(in.speed, odom.speed, sizeof(in.speed));
-    nasmc_trajectory_references(&traj, time, s.t0, in.ref);
+    nasmc_input_fill(&in, odom.pose, odom.speed, &traj, time, s.t0);
     nasmc_output out;
     nasmc_controller_step(&c, &in, &out);
     if (!std::isfinite(out.u[0]) || !std::isfinite(out.u[1])) ++nonfinite;

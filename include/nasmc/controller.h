@@ -183,6 +183,7 @@
 
 #include "nasmc/kinematic.h"
 #include "nasmc/model.h"
+#include "nasmc/trajectory.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -259,6 +260,7 @@ enum {
     NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9 /* the reference clock runs
                                               slow or catches up */
 };
+#define NASMC_STATUS_BIT_COUNT 10
 
 /* RBF layer (14): phi_j(z) = exp(-||z - c_j||^2 / sigma_j^2) on scaled
  * inputs z_i = x_bar_i / scale_i. */
@@ -506,9 +508,41 @@ nasmc_error nasmc_controller_set_limits(nasmc_controller *c,
                                         const double max_accel[2],
                                         nasmc_error_info *info);
 
-/* Replaces the oracle's model (simulation: load changes). */
-void nasmc_controller_set_oracle_theta(nasmc_controller *c,
-                                       const nasmc_theta *theta);
+/* New settings without a reset: validated like init; the learned state
+ * (weights, integrals, memories, the firmware model) is kept, the weights
+ * brought into the new chi_W, and the observed limit starts again from
+ * max_accel when a limit or delay_steps changed. type and t0 change only
+ * with init. */
+nasmc_error nasmc_controller_update_settings(nasmc_controller *c,
+                                             const nasmc_settings *s,
+                                             nasmc_error_info *info);
+
+/* Starts from given weights (trained in an earlier run): w_f and w_delta
+ * are 2 x neurons, row by row, w_g the two g_hat. Refused unless neurons
+ * is NASMC_NEURONS, every weight is finite, g_hat lies in [g_min, g_max]
+ * and each row within the projection bound of the settings. */
+nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
+                                         const double *w_f, const double w_g[2],
+                                         const double *w_delta,
+                                         nasmc_error_info *info);
+
+/* Replaces the oracle's model (simulation: load changes); refused, the
+ * old one kept, when theta would not pass nasmc_settings_validate. */
+nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c,
+                                              const nasmc_theta *theta,
+                                              nasmc_error_info *info);
+
+/* The input of one step: pose and speeds as measured, r_ref at
+ * time + j spacing for j < NASMC_REF_SAMPLES, no freeze. time is the
+ * reference's clock [s], spacing its advance per sample (T0 times the
+ * governor's reference_rate). */
+void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[2],
+                      const nasmc_trajectory *trajectory, double time,
+                      double spacing);
+
+/* Name of status bit i ("input_rejected" for NASMC_STATUS_INPUT_REJECTED,
+ * 1 << 0, ...); NULL beyond NASMC_STATUS_BIT_COUNT. */
+const char *nasmc_status_bit_name(int bit);
 
 const char *nasmc_controller_type_name(nasmc_controller_type t);
 /* Returns NASMC_CONTROLLER_TYPE_COUNT for an unknown name. */

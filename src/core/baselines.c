@@ -1,11 +1,35 @@
-/* Baselines behind the same step: PID per speed channel and the adaptive
- * dynamic compensator of Martins et al. (2008). */
+/* Baselines behind the same step: PID per speed channel, the kinematic
+ * controller alone and the adaptive dynamic compensator of Martins et al.
+ * (2008). Each predicts across the delay with a model it knows. */
 #include <math.h>
+#include <string.h>
 
 #include "internal.h"
 
-void nasmc_law_pid(nasmc_controller *c, const nasmc_step_context *ctx,
-                   double u_raw[2])
+nasmc_kappa nasmc_model_nominal(const nasmc_controller *c)
+{
+    return nasmc_kappa_from_theta(&c->settings.nominal_theta, c->settings.t0);
+}
+
+void nasmc_predict_known(const nasmc_controller *c, const nasmc_model_sample *m,
+                         double x_next[2])
+{
+    const nasmc_kappa kappa = nasmc_law_of(c->settings.type)->known_model(c);
+    double f[2], g[2];
+    int i;
+    nasmc_dynamics_f(&kappa, m->x, f);
+    nasmc_dynamics_g(&kappa, g);
+    for (i = 0; i < 2; ++i) x_next[i] = f[i] + g[i] * m->v[i];
+}
+
+void nasmc_speed_gain_known(const nasmc_controller *c, double g[2])
+{
+    const nasmc_kappa kappa = nasmc_law_of(c->settings.type)->known_model(c);
+    nasmc_dynamics_g(&kappa, g);
+}
+
+static void command_pid(nasmc_controller *c, const nasmc_step_context *ctx,
+                        double u_raw[2], nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
@@ -18,10 +42,11 @@ void nasmc_law_pid(nasmc_controller *c, const nasmc_step_context *ctx,
         u_raw[i] = ctx->x_ref[i] + s->pid_kp[i] * ep +
                    s->pid_ki[i] * st->e_sum[i] + s->pid_kd[i] * dep;
     }
+    (void)out;
 }
 
-void nasmc_after_limit_pid(nasmc_controller *c, const nasmc_step_context *ctx,
-                           const int clipped[2])
+static void after_limit_pid(nasmc_controller *c, const nasmc_step_context *ctx,
+                            const int clipped[2])
 {
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
@@ -57,8 +82,15 @@ static void adaptive_regressor(const nasmc_settings *s,
     g[1][5] = w;
 }
 
-void nasmc_law_adaptive(nasmc_controller *c, const nasmc_step_context *ctx,
-                        double u_raw[2])
+static nasmc_kappa model_adaptive(const nasmc_controller *c)
+{
+    nasmc_theta th;
+    memcpy(th.theta, c->state.theta_hat, sizeof(th.theta));
+    return nasmc_kappa_from_theta(&th, c->settings.t0);
+}
+
+static void command_adaptive(nasmc_controller *c, const nasmc_step_context *ctx,
+                             double u_raw[2], nasmc_output *out)
 {
     double g[2][6];
     int i, j;
@@ -67,11 +99,11 @@ void nasmc_law_adaptive(nasmc_controller *c, const nasmc_step_context *ctx,
         u_raw[i] = 0.0;
         for (j = 0; j < 6; ++j) u_raw[i] += g[i][j] * c->state.theta_hat[j];
     }
+    (void)out;
 }
 
-void nasmc_after_limit_adaptive(nasmc_controller *c,
-                                const nasmc_step_context *ctx,
-                                const int clipped[2])
+static void after_limit_adaptive(nasmc_controller *c, const nasmc_step_context *ctx,
+                                 const int clipped[2])
 {
     const nasmc_settings *s = &c->settings;
     double *th = c->state.theta_hat;
@@ -92,3 +124,23 @@ void nasmc_after_limit_adaptive(nasmc_controller *c,
     if (!(th[0] >= 0.01)) th[0] = 0.01;
     if (!(th[1] >= 0.01)) th[1] = 0.01;
 }
+
+/* x_ref sent to the robot as it is. */
+static void command_kinematic(nasmc_controller *c, const nasmc_step_context *ctx,
+                              double u_raw[2], nasmc_output *out)
+{
+    u_raw[0] = ctx->x_ref[0];
+    u_raw[1] = ctx->x_ref[1];
+    (void)c;
+    (void)out;
+}
+
+const nasmc_law nasmc_law_pid = {nasmc_model_nominal, nasmc_predict_known,
+                                 nasmc_speed_gain_known, NULL, command_pid,
+                                 after_limit_pid, NULL, 1, 0};
+const nasmc_law nasmc_law_kinematic = {nasmc_model_nominal, nasmc_predict_known,
+                                       nasmc_speed_gain_known, NULL, command_kinematic,
+                                       NULL, NULL, 0, 0};
+const nasmc_law nasmc_law_adaptive = {model_adaptive, nasmc_predict_known,
+                                      nasmc_speed_gain_known, NULL, command_adaptive,
+                                      after_limit_adaptive, NULL, 0, 0};

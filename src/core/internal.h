@@ -13,6 +13,7 @@ typedef struct {
     double x_ref[2];    /* x_ref(k), within max_speed */
     double x_ref_next[2]; /* x_ref(k+1), within max_speed */
     double e[2];        /* x(k) - x_ref(k) */
+    double s[2];        /* S(k) of (6); the sliding laws' only */
     int freeze;         /* no adaptation this step */
     int learn[2];       /* the sample x(k) may teach that channel */
     double x_meas[2];   /* x(k) as measured */
@@ -20,22 +21,71 @@ typedef struct {
     double v_meas_prev[2]; /* v(k-1): the command that produced x(k) */
 } nasmc_step_context;
 
-/* Laws write the unlimited command; the caller limits it. */
-void nasmc_law_sliding(nasmc_controller *c, const nasmc_step_context *ctx,
-                       double u_raw[2], nasmc_output *out);
-void nasmc_law_pid(nasmc_controller *c, const nasmc_step_context *ctx,
-                   double u_raw[2]);
-void nasmc_law_adaptive(nasmc_controller *c, const nasmc_step_context *ctx,
-                        double u_raw[2]);
-/* Learning updates that need the limited command (PID integral, adaptive
- * estimate) run after limiting. */
-void nasmc_after_limit_pid(nasmc_controller *c, const nasmc_step_context *ctx,
-                           const int clipped[2]);
-void nasmc_after_limit_adaptive(nasmc_controller *c,
-                                const nasmc_step_context *ctx,
-                                const int clipped[2]);
+/* One sample of a law's own model of the robot, as the rollout across the
+ * command delay needs it. */
+typedef struct {
+    const double *x, *x_prev; /* x(j), x(j-1) */
+    const double *v_prev, *v; /* v(j-1), v(j) */
+    const double *x_ref_next; /* the RBF input x_ref(j+1) */
+} nasmc_model_sample;
+
+/* A dynamic law as the step calls it, in this order. A NULL member: the
+ * law has no such part. */
+typedef struct {
+    /* The robot model the law knows (SMC, oracle, PID, kinematic,
+     * adaptive); NULL when it is learned (NA-SMC). */
+    nasmc_kappa (*known_model)(const nasmc_controller *c);
+    /* x(j+1) of the law's model: the rollout across the delay. */
+    void (*predict)(const nasmc_controller *c, const nasmc_model_sample *m,
+                    double x_next[2]);
+    /* g of the law's model per channel: the kinematic gains scale by it. */
+    void (*speed_gain)(const nasmc_controller *c, double g[2]);
+    /* Learning from x(k) before the command; 1 when the weights moved. */
+    int (*adapt)(nasmc_controller *c, const nasmc_step_context *ctx,
+                 nasmc_output *out);
+    /* The unlimited command; the caller limits it. */
+    void (*command)(nasmc_controller *c, const nasmc_step_context *ctx,
+                    double u_raw[2], nasmc_output *out);
+    /* Learning that needs the limited command (PID integral, adaptive
+     * estimate). */
+    void (*after_limit)(nasmc_controller *c, const nasmc_step_context *ctx,
+                        const int clipped[2]);
+    /* After the command went out: the prediction the next adapt checks. */
+    void (*after_commit)(nasmc_controller *c, const double x[2]);
+    int own_integral; /* keeps e_sum itself (PID): the step does not */
+    int estimates;    /* writes out.f_hat, g_hat, delta_hat itself */
+} nasmc_law;
+
+/* The law of a controller type (a valid one). */
+const nasmc_law *nasmc_law_of(nasmc_controller_type type);
+
+/* The laws (sliding.c, baselines.c). */
+extern const nasmc_law nasmc_law_nasmc, nasmc_law_smc, nasmc_law_oracle;
+extern const nasmc_law nasmc_law_pid, nasmc_law_kinematic, nasmc_law_adaptive;
+
+/* Shared by the laws with a known model: (2) with that model. */
+void nasmc_predict_known(const nasmc_controller *c, const nasmc_model_sample *m,
+                         double x_next[2]);
+void nasmc_speed_gain_known(const nasmc_controller *c, double g[2]);
+nasmc_kappa nasmc_model_nominal(const nasmc_controller *c);
+
+static inline double nasmc_dot(const double *a, const double *b, int n)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < n; ++i) s += a[i] * b[i];
+    return s;
+}
+/* Projection onto ||w|| <= bound; 1 when it moved w. */
+int nasmc_project_ball(double *w, int n, double bound);
+/* P = p0 I. */
+void nasmc_rls_reset(double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS], double p0);
 
 double nasmc_clamp(double v, double lo, double hi);
+
+/* The checks of nasmc_settings_validate for one theta (settings.c). */
+nasmc_error nasmc_theta_validate(const nasmc_theta *theta, const char *name,
+                                 nasmc_error_info *info);
 
 /* Firmware model (firmware.c). */
 void nasmc_firmware_reset(nasmc_controller *c);

@@ -7,6 +7,8 @@
 
 #include "nasmc/controller.h"
 
+#include "internal.h"
+
 /* Tuned on the scenario matrix (bench/tracking), see config/nasmc.yaml. */
 #define ROBUST_GAIN 0.1
 #define RBF_F_WIDTH 3.0
@@ -190,22 +192,23 @@ static nasmc_error validate_rbf(const nasmc_rbf *rbf, const char *name,
     return NASMC_OK;
 }
 
-nasmc_error nasmc_settings_validate(const nasmc_settings *s,
-                                    nasmc_error_info *info)
+nasmc_error nasmc_theta_validate(const nasmc_theta *theta, const char *name,
+                                 nasmc_error_info *info)
 {
-    nasmc_error err;
     int i;
-    if (info) {
-        info->code = NASMC_OK;
-        info->message[0] = '\0';
-    }
-    if (!s) {
-        if (info) {
-            info->code = NASMC_ERR_NULL;
-            snprintf(info->message, sizeof(info->message), "settings is NULL");
-        }
-        return NASMC_ERR_NULL;
-    }
+    for (i = 0; i < 6; ++i)
+        REQUIRE(in_range(theta->theta[i], -100.0, 100.0),
+                "%s[%d] must be in [-100, 100] (got %g)", name, i, theta->theta[i]);
+    REQUIRE(theta->theta[0] >= 1e-3 && theta->theta[1] >= 1e-3,
+            "%s[0] and [1] (th1, th2) must be >= 1e-3 s", name);
+    return NASMC_OK;
+}
+
+/* Sample time, control point, kinematic controller (3), limits, the
+ * firmware model and the reference governor. */
+static nasmc_error validate_loop(const nasmc_settings *s, nasmc_error_info *info)
+{
+    int i;
     REQUIRE((int)s->type >= 0 && s->type < NASMC_CONTROLLER_TYPE_COUNT,
             "controller type %d is unknown", (int)s->type);
     REQUIRE(isfinite(s->t0) && s->t0 >= 1e-4 && s->t0 <= 10.0,
@@ -217,11 +220,6 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
     REQUIRE(isfinite(s->kinematic_design_gain) && s->kinematic_design_gain > 0.0 &&
                 s->kinematic_design_gain <= 1e3,
             "kinematic.design_gain must be in (0, 1e3] (got %g)", s->kinematic_design_gain);
-    REQUIRE(in_range(s->g_min, 1e-3, 1e3),
-            "projection.g_min must be in [1e-3, 1e3] (got %g)", s->g_min);
-    REQUIRE(in_range(s->g_max, s->g_min, 1e3) && s->g_max > s->g_min,
-            "projection.g_max must be in (g_min, 1e3] (got %g, g_min %g)", s->g_max,
-            s->g_min);
     for (i = 0; i < 2; ++i) {
         REQUIRE(isfinite(s->kinematic.gain[i]) && s->kinematic.gain[i] > 0.0 &&
                     s->kinematic.gain[i] <= 1.0,
@@ -239,6 +237,36 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                 "limits.max_speed[%d] must be in (0, 100] (got %g)", i, s->max_speed[i]);
         REQUIRE(finite_positive(s->max_accel[i]) && s->max_accel[i] <= 1e4,
                 "limits.max_accel[%d] must be in (0, 1e4] (got %g)", i, s->max_accel[i]);
+        REQUIRE(isfinite(s->detect_floor[i]) && s->detect_floor[i] >= 0.0 &&
+                    s->detect_floor[i] <= 1e4,
+                "limits.detect_floor[%d] must be in [0, 1e4] (got %g)", i, s->detect_floor[i]);
+    }
+    REQUIRE(s->delay_steps == NASMC_DELAY_AUTO ||
+                (s->delay_steps >= 0 && s->delay_steps <= NASMC_MAX_DELAY_STEPS),
+            "delay_steps must be auto or in [0, %d] (got %d)", NASMC_MAX_DELAY_STEPS,
+            s->delay_steps);
+    REQUIRE(s->detect_limits == 0 || s->detect_limits == 1,
+            "limits.detect must be 0 or 1 (got %d)", s->detect_limits);
+    REQUIRE(s->governor_enabled == 0 || s->governor_enabled == 1,
+            "governor.enabled must be 0 or 1 (got %d)", s->governor_enabled);
+    REQUIRE(isfinite(s->governor_min_rate) && s->governor_min_rate >= 0.05 &&
+                s->governor_min_rate <= 1.0,
+            "governor.min_rate must be in [0.05, 1] (got %g)", s->governor_min_rate);
+    REQUIRE(in_range(s->governor_max_rate, 1.0, 4.0),
+            "governor.max_rate must be in [1, 4] (got %g)", s->governor_max_rate);
+    REQUIRE(isfinite(s->governor_max_lag) && s->governor_max_lag > 0.0 &&
+                s->governor_max_lag <= 60.0,
+            "governor.max_lag must be in (0, 60] s (got %g)", s->governor_max_lag);
+    return NASMC_OK;
+}
+
+/* Sliding surface (6), reaching law (11) and the robust term (46). The
+ * paper asks |alpha_i| <= 1; what the discrete law needs is alpha_i T0 <= 1
+ * (S(k+1) = (1 - alpha T0) S(k) without the other terms). */
+static nasmc_error validate_sliding(const nasmc_settings *s, nasmc_error_info *info)
+{
+    int i;
+    for (i = 0; i < 2; ++i) {
         REQUIRE(finite_nonneg(s->lambda[i]) && s->lambda[i] * s->t0 <= 1.0,
                 "sliding.lambda[%d] must be >= 0 with lambda*T0 <= 1 (got %g)",
                 i, s->lambda[i]);
@@ -252,43 +280,30 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                 s->boundary_layer[i]);
         REQUIRE(finite_positive(s->robust_max[i]) && s->robust_max[i] <= 1e3,
                 "robust.max[%d] must be in (0, 1e3] (got %g)", i, s->robust_max[i]);
-        REQUIRE(in_range(s->g_init[i], s->g_min, s->g_max),
-                "adaptation.g_init[%d] must be in [g_min, g_max] = [%g, %g] (got %g)", i,
-                s->g_min, s->g_max, s->g_init[i]);
-        REQUIRE(in_range(s->pid_kp[i], 0.0, 1e3),
-                "pid.kp[%d] must be in [0, 1e3] (got %g)", i, s->pid_kp[i]);
-        REQUIRE(in_range(s->pid_ki[i], 0.0, 1e3),
-                "pid.ki[%d] must be in [0, 1e3] (got %g)", i, s->pid_ki[i]);
-        REQUIRE(in_range(s->pid_kd[i], 0.0, 1e3),
-                "pid.kd[%d] must be in [0, 1e3] (got %g)", i, s->pid_kd[i]);
-        REQUIRE(finite_positive(s->adaptive_k[i]) && s->adaptive_k[i] * s->t0 <= 1.0,
-                "adaptive.k[%d] must be > 0 with k*T0 <= 1 (got %g)", i,
-                s->adaptive_k[i]);
     }
-    REQUIRE(s->delay_steps == NASMC_DELAY_AUTO ||
-                (s->delay_steps >= 0 && s->delay_steps <= NASMC_MAX_DELAY_STEPS),
-            "delay_steps must be auto or in [0, %d] (got %d)", NASMC_MAX_DELAY_STEPS,
-            s->delay_steps);
-    for (i = 0; i < 2; ++i)
-        REQUIRE(isfinite(s->detect_floor[i]) && s->detect_floor[i] >= 0.0 &&
-                    s->detect_floor[i] <= 1e4,
-                "limits.detect_floor[%d] must be in [0, 1e4] (got %g)", i, s->detect_floor[i]);
-    REQUIRE(s->detect_limits == 0 || s->detect_limits == 1,
-            "limits.detect must be 0 or 1 (got %d)", s->detect_limits);
-    REQUIRE(s->governor_enabled == 0 || s->governor_enabled == 1,
-            "governor.enabled must be 0 or 1 (got %d)", s->governor_enabled);
-    REQUIRE(isfinite(s->governor_min_rate) && s->governor_min_rate >= 0.05 &&
-                s->governor_min_rate <= 1.0,
-            "governor.min_rate must be in [0.05, 1] (got %g)", s->governor_min_rate);
-    REQUIRE(in_range(s->governor_max_rate, 1.0, 4.0),
-            "governor.max_rate must be in [1, 4] (got %g)", s->governor_max_rate);
-    REQUIRE(isfinite(s->governor_max_lag) && s->governor_max_lag > 0.0 &&
-                s->governor_max_lag <= 60.0,
-            "governor.max_lag must be in (0, 60] s (got %g)", s->governor_max_lag);
     REQUIRE(s->robust_enabled == 0 || s->robust_enabled == 1,
             "robust.enabled must be 0 or 1 (got %d)", s->robust_enabled);
     REQUIRE(in_range(s->robust_alpha0, 0.0, 1e3),
             "robust.alpha0 must be in [0, 1e3] (got %g)", s->robust_alpha0);
+    REQUIRE(isfinite(s->robust_gain) && s->robust_gain > 0.0 && s->robust_gain <= 1.0,
+            "robust.gain must be in (0, 1] (got %g)", s->robust_gain);
+    return NASMC_OK;
+}
+
+/* The approximators (14)-(19), their adaptation and the set chi_W. */
+static nasmc_error validate_adaptation(const nasmc_settings *s, nasmc_error_info *info)
+{
+    nasmc_error err;
+    int i;
+    REQUIRE(in_range(s->g_min, 1e-3, 1e3),
+            "projection.g_min must be in [1e-3, 1e3] (got %g)", s->g_min);
+    REQUIRE(in_range(s->g_max, s->g_min, 1e3) && s->g_max > s->g_min,
+            "projection.g_max must be in (g_min, 1e3] (got %g, g_min %g)", s->g_max,
+            s->g_min);
+    for (i = 0; i < 2; ++i)
+        REQUIRE(in_range(s->g_init[i], s->g_min, s->g_max),
+                "adaptation.g_init[%d] must be in [g_min, g_max] = [%g, %g] (got %g)", i,
+                s->g_min, s->g_max, s->g_init[i]);
     REQUIRE(s->f_structure == NASMC_F_INCREMENT || s->f_structure == NASMC_F_PLAIN ||
                 s->f_structure == NASMC_F_RELATIVE,
             "f_structure %d is unknown", (int)s->f_structure);
@@ -297,11 +312,9 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
             "adaptation.signal %d is unknown", (int)s->adaptation_signal);
     REQUIRE(s->adaptation_law == NASMC_LAW_GRADIENT || s->adaptation_law == NASMC_LAW_RLS,
             "adaptation.law %d is unknown", (int)s->adaptation_law);
-    REQUIRE(isfinite(s->robust_gain) && s->robust_gain > 0.0 && s->robust_gain <= 1.0,
-            "robust.gain must be in (0, 1] (got %g)", s->robust_gain);
-    /* mu < 0.5 forgets within two samples: no longer a fit. */
     REQUIRE(in_range(s->leakage, 0.0, 0.1),
             "adaptation.leakage must be in [0, 0.1] (got %g)", s->leakage);
+    /* mu < 0.5 forgets within two samples: no longer a fit. */
     REQUIRE(in_range(s->rls_forgetting, 0.5, 1.0),
             "adaptation.rls_forgetting must be in [0.5, 1] (got %g)", s->rls_forgetting);
     REQUIRE(finite_positive(s->rls_initial_covariance) && s->rls_initial_covariance <= 1e6,
@@ -331,16 +344,26 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
             "projection.bound_delta must be in [1e-6, 1e3] (got %g)", s->bound_delta);
     REQUIRE(finite_nonneg(s->weight_init_std),
             "adaptation.weight_init_std must be finite and >= 0 (got %g)", s->weight_init_std);
+    return NASMC_OK;
+}
+
+/* The peers' gains and the robot models. */
+static nasmc_error validate_baselines(const nasmc_settings *s, nasmc_error_info *info)
+{
+    nasmc_error err;
+    int i;
+    for (i = 0; i < 2; ++i) {
+        REQUIRE(in_range(s->pid_kp[i], 0.0, 1e3),
+                "pid.kp[%d] must be in [0, 1e3] (got %g)", i, s->pid_kp[i]);
+        REQUIRE(in_range(s->pid_ki[i], 0.0, 1e3),
+                "pid.ki[%d] must be in [0, 1e3] (got %g)", i, s->pid_ki[i]);
+        REQUIRE(in_range(s->pid_kd[i], 0.0, 1e3),
+                "pid.kd[%d] must be in [0, 1e3] (got %g)", i, s->pid_kd[i]);
+        REQUIRE(finite_positive(s->adaptive_k[i]) && s->adaptive_k[i] * s->t0 <= 1.0,
+                "adaptive.k[%d] must be > 0 with k*T0 <= 1 (got %g)", i,
+                s->adaptive_k[i]);
+    }
     for (i = 0; i < 6; ++i) {
-        REQUIRE(in_range(s->oracle_theta.theta[i], -100.0, 100.0),
-                "oracle.theta[%d] must be in [-100, 100] (got %g)", i,
-                s->oracle_theta.theta[i]);
-        REQUIRE(in_range(s->nominal_theta.theta[i], -100.0, 100.0),
-                "nominal.theta[%d] must be in [-100, 100] (got %g)", i,
-                s->nominal_theta.theta[i]);
-        REQUIRE(in_range(s->adaptive_theta_init.theta[i], -100.0, 100.0),
-                "adaptive.theta_init[%d] must be in [-100, 100] (got %g)", i,
-                s->adaptive_theta_init.theta[i]);
         REQUIRE(in_range(s->adaptive_gamma[i], 0.0, 1e3),
                 "adaptive.gamma[%d] must be in [0, 1e3] (got %g)", i, s->adaptive_gamma[i]);
         /* theta += T0 Gamma (... - L theta): stable leakage needs
@@ -350,12 +373,31 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                 "adaptive.leak[%d] must be >= 0 with T0*gamma*leak < 1 (got %g)", i,
                 s->adaptive_leak[i]);
     }
-    REQUIRE(s->oracle_theta.theta[0] >= 1e-3 && s->oracle_theta.theta[1] >= 1e-3,
-            "oracle.theta[0] and theta[1] (th1, th2) must be >= 1e-3 s");
-    REQUIRE(s->nominal_theta.theta[0] >= 1e-3 && s->nominal_theta.theta[1] >= 1e-3,
-            "nominal.theta[0] and theta[1] (th1, th2) must be >= 1e-3 s");
-    REQUIRE(s->adaptive_theta_init.theta[0] >= 1e-3 &&
-                s->adaptive_theta_init.theta[1] >= 1e-3,
-            "adaptive.theta_init[0] and [1] (th1, th2) must be >= 1e-3 s");
-    return NASMC_OK;
+    err = nasmc_theta_validate(&s->oracle_theta, "oracle.theta", info);
+    if (err != NASMC_OK) return err;
+    err = nasmc_theta_validate(&s->nominal_theta, "nominal.theta", info);
+    if (err != NASMC_OK) return err;
+    return nasmc_theta_validate(&s->adaptive_theta_init, "adaptive.theta_init", info);
+}
+
+nasmc_error nasmc_settings_validate(const nasmc_settings *s,
+                                    nasmc_error_info *info)
+{
+    nasmc_error err;
+    if (info) {
+        info->code = NASMC_OK;
+        info->message[0] = '\0';
+    }
+    if (!s) {
+        if (info) {
+            info->code = NASMC_ERR_NULL;
+            snprintf(info->message, sizeof(info->message), "settings is NULL");
+        }
+        return NASMC_ERR_NULL;
+    }
+    err = validate_loop(s, info);
+    if (err == NASMC_OK) err = validate_sliding(s, info);
+    if (err == NASMC_OK) err = validate_adaptation(s, info);
+    if (err == NASMC_OK) err = validate_baselines(s, info);
+    return err;
 }

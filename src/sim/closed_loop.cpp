@@ -48,17 +48,13 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
     nasmc_plant_measure(&plant, &odom);
 
     nasmc_input in;
-    std::memset(&in, 0, sizeof(in));
-    std::memcpy(in.pose, odom.pose, sizeof(in.pose));
-    std::memcpy(in.speed, odom.speed, sizeof(in.speed));
-    nasmc_trajectory_samples(&scenario.trajectory, time - reference_lag,
-                             reference_rate * t0, in.ref, NASMC_REF_SAMPLES);
-    in.ref_count = NASMC_REF_SAMPLES;
+    nasmc_input_fill(&in, odom.pose, odom.speed, &scenario.trajectory,
+                     time - reference_lag, reference_rate * t0);
     double ref_now[2];
     nasmc_trajectory_eval(&scenario.trajectory, time, ref_now);
 
     if (settings.type == NASMC_ORACLE)
-      nasmc_controller_set_oracle_theta(&controller, &plant.theta_now);
+      nasmc_controller_set_oracle_theta(&controller, &plant.theta_now, nullptr);
 
     nasmc_output out;
     const auto started = std::chrono::steady_clock::now();

@@ -119,11 +119,9 @@ int main(int argc, char** argv) {
     clock_gettime(CLOCK_MONOTONIC, &begin);
     nasmc_odometry odometry;
     nasmc_plant_measure(&plant, &odometry);
-    nasmc_input input{};
-    std::memcpy(input.pose, odometry.pose, sizeof input.pose);
-    std::memcpy(input.speed, odometry.speed, sizeof input.speed);
-    const double t = nasmc_plant_time(&plant);
-    nasmc_trajectory_references(&trajectory, t, settings.t0, input.ref);
+    nasmc_input input;
+    nasmc_input_fill(&input, odometry.pose, odometry.speed, &trajectory,
+                     nasmc_plant_time(&plant), settings.t0);
     nasmc_output output;
     nasmc_controller_step(&controller, &input, &output);
     struct timespec end;

@@ -67,11 +67,8 @@ class ClosedLoop {
     StepSnapshot snap{};
     nasmc_odometry odometry;
     nasmc_plant_measure(&plant_, &odometry);
-    std::memcpy(snap.input.pose, odometry.pose, sizeof snap.input.pose);
-    std::memcpy(snap.input.speed, odometry.speed, sizeof snap.input.speed);
-    const double t = nasmc_plant_time(&plant_);
-    const double t0 = controller_.settings.t0;
-    nasmc_trajectory_references(&trajectory_, t, t0, snap.input.ref);
+    nasmc_input_fill(&snap.input, odometry.pose, odometry.speed, &trajectory_,
+                     nasmc_plant_time(&plant_), controller_.settings.t0);
     nasmc_controller_step(&controller_, &snap.input, &snap.output);
     nasmc_plant_step(&plant_, snap.output.u);
     snap.controller = controller_;
