@@ -58,19 +58,29 @@ void ControllerNode::init() {
   nasmc_settings settings =
       settings_from_params(pnh_, node_parameter_names(), &log);
   trajectory_ = trajectory_from_params(pnh_, &log);
+  read_node_parameters();
+  init_controller(settings);
+  log_parameters(log);
+  advertise_and_subscribe();
+  setup_reconfigure();
+  setup_telemetry();
+  call_enable_motors();
+  listen_to_driver();
+  start_loop();
+}
 
+void ControllerNode::read_node_parameters() {
   pnh_.param("odom_timeout", odom_timeout_, 0.3);
   if (!(odom_timeout_ > 0) || !std::isfinite(odom_timeout_))
     throw std::invalid_argument("~odom_timeout must be > 0 s");
-  std::string trigger;
-  pnh_.param<std::string>("trigger", trigger, "timer");
-  if (trigger == "timer")
+  pnh_.param<std::string>("trigger", trigger_name_, "timer");
+  if (trigger_name_ == "timer")
     trigger_ = Trigger::kTimer;
-  else if (trigger == "odometry")
+  else if (trigger_name_ == "odometry")
     trigger_ = Trigger::kOdometry;
   else
     throw std::invalid_argument("~trigger must be 'timer' or 'odometry', not '" +
-                                trigger + "'");
+                                trigger_name_ + "'");
   pnh_.param("autostart", autostart_, true);
   pnh_.param<std::string>("weights_file", weights_file_, "");
   if (weights_file_.empty()) weights_file_ = default_weights_path();
@@ -83,7 +93,10 @@ void ControllerNode::init() {
   if (travelled_path_stride_ < 1 || travelled_path_max_ < 1)
     throw std::invalid_argument(
         "~travelled_path_stride and ~travelled_path_max must be >= 1");
+}
 
+// The controller on the tighter of the own, URDF and driver limits.
+void ControllerNode::init_controller(nasmc_settings settings) {
   read_geometry();
   for (int i = 0; i < 2; ++i) {
     own_max_speed_[i] = settings.max_speed[i];
@@ -108,19 +121,23 @@ void ControllerNode::init() {
   last_output_.delay_steps = settings.delay_steps < 0 ? 0 : settings.delay_steps;
   last_output_.reference_rate = 1.0;
   load_initial_weights();
+}
 
+void ControllerNode::log_parameters(const ParamLog& log) const {
   ROS_INFO("nasmc_node parameters (%s):", pnh_.getNamespace().c_str());
   for (const auto& entry : log)
     ROS_INFO("  ~%s = %s", entry.first.c_str(), entry.second.c_str());
   ROS_INFO("  in effect: ~odom_timeout = %.3f s, ~trigger = %s, ~autostart = %s, "
            "~weights_file = '%s', ~initial_weights_file = '%s'",
-           odom_timeout_, trigger.c_str(), autostart_ ? "true" : "false",
+           odom_timeout_, trigger_name_.c_str(), autostart_ ? "true" : "false",
            weights_file_.c_str(), initial_weights_file_.c_str());
   ROS_INFO("  limits in effect at start: %s",
            describe_limits(limits_in_effect_).c_str());
   ROS_INFO("  loop: ros::Timer at T0 = %.4f s on %s time",
            controller_.settings.t0, ros::Time::isSimTime() ? "simulated" : "wall");
+}
 
+void ControllerNode::advertise_and_subscribe() {
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
   state_pub_ = pnh_.advertise<nasmc::ControllerState>("state", 50);
   reference_path_pub_ = pnh_.advertise<nav_msgs::Path>("reference_path", 1, true);
@@ -136,7 +153,9 @@ void ControllerNode::init() {
   reset_srv_ = pnh_.advertiseService("reset", &ControllerNode::on_reset, this);
   save_srv_ = pnh_.advertiseService("save_weights",
                                     &ControllerNode::on_save_weights, this);
+}
 
+void ControllerNode::setup_reconfigure() {
   for (const std::string& key : unmatched_gain_keys())
     ROS_WARN("dynamic_reconfigure field for '%s' has no matching controller "
              "setting; it is ignored", key.c_str());
@@ -149,32 +168,34 @@ void ControllerNode::init() {
       [this](nasmc::NasmcGainsConfig& config, uint32_t level) {
         on_reconfigure(config, level);
       });
+}
 
+void ControllerNode::setup_telemetry() {
 #ifdef NASMC_HAVE_TELEMETRY
   bool telemetry = false;
   pnh_.param("telemetry", telemetry, false);
-  if (telemetry) {
-    nasmc::TelemetryOptions options;
-    std::string ns = nh_.getNamespace();
-    std::string channel = "NASMC_TELEMETRY";
-    if (ns != "/" && !ns.empty()) {
-      std::string tag = ns.substr(ns.find_first_not_of('/'));
-      for (char& c : tag) c = (c == '/') ? '_' : static_cast<char>(std::toupper(c));
-      channel += "_" + tag;
-    }
-    pnh_.param<std::string>("lcm_url", options.url, options.url);
-    pnh_.param<std::string>("lcm_channel", options.channel, channel);
-    telemetry_.reset(new nasmc::TelemetryPublisher(options));
-    if (!telemetry_->ok())
-      ROS_WARN("telemetry disabled: %s", telemetry_->error().c_str());
-    else
-      ROS_INFO("  telemetry on LCM %s channel %s", options.url.c_str(),
-               options.channel.c_str());
+  if (!telemetry) return;
+  nasmc::TelemetryOptions options;
+  std::string ns = nh_.getNamespace();
+  std::string channel = "NASMC_TELEMETRY";
+  if (ns != "/" && !ns.empty()) {
+    std::string tag = ns.substr(ns.find_first_not_of('/'));
+    for (char& c : tag) c = (c == '/') ? '_' : static_cast<char>(std::toupper(c));
+    channel += "_" + tag;
   }
+  pnh_.param<std::string>("lcm_url", options.url, options.url);
+  pnh_.param<std::string>("lcm_channel", options.channel, channel);
+  telemetry_.reset(new nasmc::TelemetryPublisher(options));
+  if (!telemetry_->ok())
+    ROS_WARN("telemetry disabled: %s", telemetry_->error().c_str());
+  else
+    ROS_INFO("  telemetry on LCM %s channel %s", options.url.c_str(),
+             options.channel.c_str());
 #endif
+}
 
-  call_enable_motors();
-  // After the publishers: a latched message may arrive at the first spin.
+// After the publishers: a latched message may arrive at the first spin.
+void ControllerNode::listen_to_driver() {
   if (driver_ == Driver::kRosAria) {
     driver_description_sub_ = nh_.subscribe(
         driver_namespace_ + "/parameter_descriptions", 1,
@@ -192,6 +213,9 @@ void ControllerNode::init() {
     driver_wait_timer_ = nh_.createWallTimer(
         ros::WallDuration(driver_limits_wait_), &ControllerNode::on_driver_wait,
         this, true);
+}
+
+void ControllerNode::start_loop() {
   publish_reference_path();
   running_ = autostart_;
   resume_pending_ = true;
@@ -432,32 +456,22 @@ void ControllerNode::load_initial_weights() {
   // A bad file is fatal rather than silently ignored: the user asked for
   // trained weights and would otherwise run with untrained ones.
   initial_weights_ = load_weights_file(initial_weights_file_);
-  for (int i = 0; i < 2; ++i)
-    if (initial_weights_.w_g[i] < controller_.settings.g_min ||
-        initial_weights_.w_g[i] > controller_.settings.g_max)
-      throw WeightsError("weights file '" + initial_weights_file_ +
-                         "': g_hat outside [g_min, g_max] of the settings");
-  // Weights trained under a larger projection bound lie outside this
-  // controller's set chi_W: they are another configuration's, not these.
-  const double bounds[2] = {controller_.settings.bound_f,
-                            controller_.settings.bound_delta};
-  const char* names[2] = {"W_f", "W_delta"};
-  for (int m = 0; m < 2; ++m)
-    for (int i = 0; i < 2; ++i) {
-      const double* row = m == 0 ? initial_weights_.w_f[i]
-                                 : initial_weights_.w_delta[i];
-      double norm2 = 0;
-      for (int j = 0; j < NASMC_NEURONS; ++j) norm2 += row[j] * row[j];
-      if (std::sqrt(norm2) > bounds[m] * (1 + 1e-12))
-        throw WeightsError("weights file '" + initial_weights_file_ + "': " +
-                           names[m] + " row " + std::to_string(i) +
-                           " has norm " + std::to_string(std::sqrt(norm2)) +
-                           ", outside the projection bound " +
-                           std::to_string(bounds[m]) + " of the settings");
-    }
-  apply_weights(initial_weights_, &controller_.state);
+  std::string error;
+  if (!apply_initial_weights(&error))
+    throw WeightsError("weights file '" + initial_weights_file_ + "': " + error);
   have_initial_weights_ = true;
   ROS_INFO("initial weights loaded from '%s'", initial_weights_file_.c_str());
+}
+
+// The core checks them against the settings (g range, projection bounds).
+bool ControllerNode::apply_initial_weights(std::string* error) {
+  nasmc_error_info info;
+  if (nasmc_controller_set_weights(&controller_, NASMC_NEURONS, &initial_weights_.w_f[0][0],
+                                   initial_weights_.w_g, &initial_weights_.w_delta[0][0],
+                                   &info) == NASMC_OK)
+    return true;
+  *error = info.message;
+  return false;
 }
 
 void ControllerNode::call_enable_motors() {
@@ -593,13 +607,50 @@ void ControllerNode::on_timer(const ros::TimerEvent& event) {
 void ControllerNode::control_period() {
   const ros::Time now = ros::Time::now();
   check_time_jump(now);
+  nasmc::ControllerState state = period_state(now);
+  if (state.mode != nasmc::ControllerState::MODE_RUNNING) {
+    hold(&state);
+    return;
+  }
+  const nasmc_input in = step_input();
+  // The robot has been sent zero since the last step: the rate limit ramps
+  // from there and no weight update is taken with the stale regressors.
+  if (resume_pending_) nasmc_controller_notify_stopped(&controller_);
+
+  nasmc_output out;
+  const double step_start_wall = wall_now();
+  nasmc_controller_step(&controller_, &in, &out);
+  const double step_duration = wall_now() - step_start_wall;
+  double command[2];
+  send_command(out, command);
+  const double rate = advance_reference_clock(out);
+  resume_pending_ = false;
+  last_step_stamp_ = latest_.stamp;
+  report_step_output(out);
+  last_output_ = out;
+
+#ifdef NASMC_HAVE_TELEMETRY
+  if (telemetry_)
+    telemetry_->publish(static_cast<int64_t>(now.toNSec() / 1000), controller_,
+                        in, out, step_duration);
+#else
+  (void)step_duration;
+#endif
+
+  double point[3];
+  nasmc_base_to_control_point(latest_.pose, controller_.settings.a, point);
+  publish_step_state(&state, in, out, command, rate, point);
+  record_travelled(now, point);
+}
+
+// What the node does this period (and why not a step), with what every
+// ~state message carries.
+nasmc::ControllerState ControllerNode::period_state(const ros::Time& now) const {
   nasmc::ControllerState state;
   state.header.stamp = now;
   state.header.frame_id = frame_id_;
   state.controller = nasmc_controller_type_name(controller_.settings.type);
   state.odometry_fault = nasmc::ControllerState::FAULT_NONE;
-
-  const double t0 = controller_.settings.t0;
   if (!running_) {
     state.mode = nasmc::ControllerState::MODE_IDLE;
   } else if (!have_odometry_) {
@@ -622,48 +673,41 @@ void ControllerNode::control_period() {
   } else {
     state.mode = nasmc::ControllerState::MODE_RUNNING;
   }
-  const double tau = reference_clock_.time();
-  state.trajectory_time = tau;
+  state.trajectory_time = reference_clock_.time();
   state.step = controller_.state.steps;
   if (have_odometry_) state.odometry_age = now.toSec() - latest_.stamp;
   for (int i = 0; i < 2; ++i) {
     state.max_speed[i] = controller_.settings.max_speed[i];
     state.max_accel[i] = controller_.settings.max_accel[i];
   }
+  return state;
+}
 
-  if (state.mode != nasmc::ControllerState::MODE_RUNNING) {
-    if (running_) resume_pending_ = true;
-    publish_zero();
-    // No step: the last step's estimates, and the reference clock held.
-    for (int i = 0; i < 2; ++i) state.accel_limit[i] = last_output_.accel_limit[i];
-    state.delay_steps = last_output_.delay_steps;
-    state.reference_rate = 0;
-    state.reference_lag = last_output_.reference_lag;
-    state_pub_.publish(state);
-    return;
-  }
+// No step: zero command, the last step's estimates, the reference clock held.
+void ControllerNode::hold(nasmc::ControllerState* state) {
+  if (running_) resume_pending_ = true;
+  publish_zero();
+  for (int i = 0; i < 2; ++i) state->accel_limit[i] = last_output_.accel_limit[i];
+  state->delay_steps = last_output_.delay_steps;
+  state->reference_rate = 0;
+  state->reference_lag = last_output_.reference_lag;
+  state_pub_.publish(*state);
+}
 
-  nasmc_input in;
-  std::memset(&in, 0, sizeof in);
-  std::memcpy(in.pose, latest_.pose, sizeof in.pose);
-  std::memcpy(in.speed, latest_.speed, sizeof in.speed);
-  // r_ref(k) .. r_ref(k+d+2) on the reference clock, spaced at its rate:
-  // the core reads as far ahead as the command delay needs.
+// The newest odometry and r_ref(k) .. r_ref(k+d+2) on the reference clock,
+// spaced at its rate: the core reads as far ahead as the command delay needs.
+nasmc_input ControllerNode::step_input() const {
   const double ref_rate =
       std::isfinite(last_output_.reference_rate) && last_output_.reference_rate > 0
           ? last_output_.reference_rate
           : 1.0;
-  nasmc_trajectory_samples(&trajectory_, tau, ref_rate * t0, in.ref, NASMC_REF_SAMPLES);
-  in.ref_count = NASMC_REF_SAMPLES;
-  // The robot has been sent zero since the last step: the rate limit ramps
-  // from there and no weight update is taken with the stale regressors.
-  if (resume_pending_) nasmc_controller_notify_stopped(&controller_);
+  nasmc_input in;
+  nasmc_input_fill(&in, latest_.pose, latest_.speed, &trajectory_,
+                   reference_clock_.time(), ref_rate * controller_.settings.t0);
+  return in;
+}
 
-  nasmc_output out;
-  const double step_start_wall = wall_now();
-  nasmc_controller_step(&controller_, &in, &out);
-  const double step_duration = wall_now() - step_start_wall;
-  double command[2];
+void ControllerNode::send_command(const nasmc_output& out, double command[2]) {
   if (guard_command(out.u, controller_.settings.max_speed, command)) {
     ++guarded_commands_;
     ROS_ERROR_THROTTLE(1.0, "controller output [%g, %g] was not finite or "
@@ -681,66 +725,62 @@ void ControllerNode::control_period() {
   } else {
     ++odometry_reused_;
   }
+}
 
-  // The governor's rate moves the reference clock; off, it is 1.
-  const double rate =
-      controller_.settings.governor_enabled
-          ? reference_clock_.advance(out.reference_rate,
-                                     controller_.settings.governor_min_rate,
-                                     controller_.settings.governor_max_rate)
-          : reference_clock_.advance(1.0, 1.0, 1.0);
-  resume_pending_ = false;
-  last_step_stamp_ = latest_.stamp;
-  report_step_output(out);
-  last_output_ = out;
+// The governor's rate moves the reference clock; off, it is 1.
+double ControllerNode::advance_reference_clock(const nasmc_output& out) {
+  const nasmc_settings& s = controller_.settings;
+  return s.governor_enabled
+             ? reference_clock_.advance(out.reference_rate, s.governor_min_rate,
+                                        s.governor_max_rate)
+             : reference_clock_.advance(1.0, 1.0, 1.0);
+}
 
-#ifdef NASMC_HAVE_TELEMETRY
-  if (telemetry_)
-    telemetry_->publish(static_cast<int64_t>(now.toNSec() / 1000), controller_,
-                        in, out, step_duration);
-#else
-  (void)step_duration;
-#endif
-
-  double point[3];
-  nasmc_base_to_control_point(latest_.pose, controller_.settings.a, point);
+void ControllerNode::publish_step_state(nasmc::ControllerState* state,
+                                        const nasmc_input& in,
+                                        const nasmc_output& out,
+                                        const double command[2], double rate,
+                                        const double point[3]) {
   for (int i = 0; i < 2; ++i) {
-    state.reference[i] = in.ref[0][i];
-    state.control_point[i] = point[i];
-    state.pose_error[i] = out.pose_error[i];
-    state.speed[i] = in.speed[i];
-    state.x_ref[i] = out.x_ref[i];
-    state.e[i] = out.e[i];
-    state.s[i] = out.s[i];
-    state.u[i] = command[i];
-    state.f_hat[i] = out.f_hat[i];
-    state.g_hat[i] = out.g_hat[i];
-    state.delta_hat[i] = out.delta_hat[i];
+    state->reference[i] = in.ref[0][i];
+    state->control_point[i] = point[i];
+    state->pose_error[i] = out.pose_error[i];
+    state->speed[i] = in.speed[i];
+    state->x_ref[i] = out.x_ref[i];
+    state->e[i] = out.e[i];
+    state->s[i] = out.s[i];
+    state->u[i] = command[i];
+    state->f_hat[i] = out.f_hat[i];
+    state->g_hat[i] = out.g_hat[i];
+    state->delta_hat[i] = out.delta_hat[i];
+    state->accel_limit[i] = out.accel_limit[i];
   }
-  state.position_error = std::hypot(out.pose_error[0], out.pose_error[1]);
-  state.weight_norm_f = out.weight_norm_f;
-  state.weight_norm_g = out.weight_norm_g;
-  state.weight_norm_delta = out.weight_norm_delta;
-  for (int i = 0; i < 2; ++i) state.accel_limit[i] = out.accel_limit[i];
-  state.delay_steps = out.delay_steps;
-  state.reference_rate = rate;
-  state.reference_lag = out.reference_lag;
-  state.status = out.status;
-  state.step = controller_.state.steps;
-  state_pub_.publish(state);
+  state->position_error = std::hypot(out.pose_error[0], out.pose_error[1]);
+  state->weight_norm_f = out.weight_norm_f;
+  state->weight_norm_g = out.weight_norm_g;
+  state->weight_norm_delta = out.weight_norm_delta;
+  state->delay_steps = out.delay_steps;
+  state->reference_rate = rate;
+  state->reference_lag = out.reference_lag;
+  state->status = out.status;
+  state->step = controller_.state.steps;
+  state_pub_.publish(*state);
+}
 
-  if (reference_clock_.steps() % static_cast<uint64_t>(travelled_path_stride_) == 0) {
-    geometry_msgs::PoseStamped pose;
-    pose.header.stamp = now;
-    pose.header.frame_id = frame_id_;
-    pose.pose.position.x = point[0];
-    pose.pose.position.y = point[1];
-    pose.pose.orientation.z = std::sin(0.5 * point[2]);
-    pose.pose.orientation.w = std::cos(0.5 * point[2]);
-    if (travelled_.poses.size() >= static_cast<std::size_t>(travelled_path_max_))
-      travelled_.poses.erase(travelled_.poses.begin());
-    travelled_.poses.push_back(pose);
-  }
+// Every travelled_path_stride-th control point, the last travelled_path_max.
+void ControllerNode::record_travelled(const ros::Time& now, const double point[3]) {
+  if (reference_clock_.steps() % static_cast<uint64_t>(travelled_path_stride_) != 0)
+    return;
+  geometry_msgs::PoseStamped pose;
+  pose.header.stamp = now;
+  pose.header.frame_id = frame_id_;
+  pose.pose.position.x = point[0];
+  pose.pose.position.y = point[1];
+  pose.pose.orientation.z = std::sin(0.5 * point[2]);
+  pose.pose.orientation.w = std::cos(0.5 * point[2]);
+  if (travelled_.poses.size() >= static_cast<std::size_t>(travelled_path_max_))
+    travelled_.poses.erase(travelled_.poses.begin());
+  travelled_.poses.push_back(pose);
 }
 
 void ControllerNode::on_path_timer(const ros::TimerEvent&) {
@@ -804,15 +844,13 @@ void ControllerNode::on_reconfigure(nasmc::NasmcGainsConfig& config,
     candidate.max_speed[i] = next.max_speed[i].value;
     candidate.max_accel[i] = next.max_accel[i].value;
   }
-  // init() resets the learning state: keep what has been learned.
-  const nasmc_state learned = controller_.state;
+  // What has been learned is kept.
   nasmc_error_info info;
-  if (nasmc_controller_init(&controller_, &candidate, &info) != NASMC_OK) {
+  if (nasmc_controller_update_settings(&controller_, &candidate, &info) != NASMC_OK) {
     ROS_ERROR("dynamic_reconfigure change refused: %s", info.message);
     gains_from_settings(own, &config);
     return;
   }
-  controller_.state = learned;
   for (int i = 0; i < 2; ++i) {
     own_max_speed_[i] = own_speed[i];
     own_max_accel_[i] = own_accel[i];
@@ -853,7 +891,9 @@ bool ControllerNode::on_stop(std_srvs::Trigger::Request&,
 bool ControllerNode::on_reset(std_srvs::Trigger::Request&,
                               std_srvs::Trigger::Response& res) {
   nasmc_controller_reset(&controller_);
-  if (have_initial_weights_) apply_weights(initial_weights_, &controller_.state);
+  std::string error;
+  if (have_initial_weights_ && !apply_initial_weights(&error))
+    ROS_ERROR("initial weights refused after the reset: %s", error.c_str());
   reference_clock_.reset();
   resume_pending_ = true;
   travelled_.poses.clear();

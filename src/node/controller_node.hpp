@@ -19,11 +19,13 @@
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
+#include "nasmc/ControllerState.h"
 #include "nasmc/NasmcGainsConfig.h"
 #include "nasmc/controller.h"
 #include "nasmc/trajectory.h"
 #include "drive_limits.hpp"
 #include "odometry_input.hpp"
+#include "ros_settings.hpp"
 #include "reference_clock.hpp"
 #include "timing_stats.hpp"
 #include "urdf_geometry.hpp"
@@ -51,6 +53,17 @@ class ControllerNode {
   enum class Trigger { kTimer, kOdometry };
   enum class Driver { kRosAria, kP2os, kNone };
 
+  // init(), in order: the node's own parameters, the controller on the
+  // limits in effect, the log, topics and services, dynamic_reconfigure,
+  // telemetry, the driver's limits, the loop.
+  void read_node_parameters();
+  void init_controller(nasmc_settings settings);
+  void log_parameters(const ParamLog& log) const;
+  void advertise_and_subscribe();
+  void setup_reconfigure();
+  void setup_telemetry();
+  void listen_to_driver();
+  void start_loop();
   void read_geometry();
   // Limits: the tighter of the own settings, the URDF and the driver.
   // Reading the driver is asynchronous (latched topics, cached parameters):
@@ -70,6 +83,8 @@ class ControllerNode {
   // Warnings and news from a step's output (observed limit, delay).
   void report_step_output(const nasmc_output& out);
   void load_initial_weights();
+  // initial_weights_ into the controller; false (and why) if refused.
+  bool apply_initial_weights(std::string* error);
   void call_enable_motors();
 
   void on_odometry(const nav_msgs::Odometry::ConstPtr& msg);
@@ -77,7 +92,17 @@ class ControllerNode {
   void warn_if_too_fast(const std::string& what) const;
   void on_timer(const ros::TimerEvent& event);
   void on_path_timer(const ros::TimerEvent&);
+  // One period: mode, input, step, command, publish.
   void control_period();
+  nasmc::ControllerState period_state(const ros::Time& now) const;
+  void hold(nasmc::ControllerState* state);
+  nasmc_input step_input() const;
+  void send_command(const nasmc_output& out, double command[2]);
+  double advance_reference_clock(const nasmc_output& out);
+  void publish_step_state(nasmc::ControllerState* state, const nasmc_input& in,
+                          const nasmc_output& out, const double command[2],
+                          double rate, const double point[3]);
+  void record_travelled(const ros::Time& now, const double point[3]);
   // True (and odometry history cleared) when ROS time went backwards.
   bool check_time_jump(const ros::Time& now);
   void publish_reference_path();
@@ -104,6 +129,7 @@ class ControllerNode {
   // Parameters (config/node.yaml documents each one).
   double odom_timeout_ = 0.3;
   Trigger trigger_ = Trigger::kTimer;
+  std::string trigger_name_ = "timer";
   bool autostart_ = true;
   std::string weights_file_, initial_weights_file_;
   std::string frame_id_ = "odom";
