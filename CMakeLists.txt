@@ -143,6 +143,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_core PRIVATE test ${EIGEN3_INCLUDE_DIR})
   target_link_libraries(test_core nasmc_core gtest_main)
 
+  # The core's codes as the message and the telemetry type declare them.
+  catkin_add_gtest(test_interface_codes test/test_interface_codes.cpp)
+  target_link_libraries(test_interface_codes nasmc_core gtest_main)
+  target_compile_definitions(test_interface_codes PRIVATE
+    NASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
   catkin_add_gtest(test_firmware test/test_firmware.cpp)
   target_link_libraries(test_firmware nasmc_core gtest_main)
 

@@ -4,6 +4,7 @@
 // rounds so that load from other tenants falls on every subject alike.
 //   step_cost [--steps N] [--json FILE]
 //   step_cost --callgrind CONTROLLER --steps N   (for instruction counts)
+//   step_cost --list                             (the controller names)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -90,8 +91,13 @@ int main(int argc, char** argv) {
     if (a == "--steps" && i + 1 < argc) steps = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
     else if (a == "--callgrind" && i + 1 < argc) callgrind = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: step_cost [--steps N] [--json FILE] [--callgrind CONTROLLER]\n");
+    else if (a == "--list") {
+      for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t)
+        std::printf("%s\n", nasmc_controller_type_name(static_cast<nasmc_controller_type>(t)));
+      return 0;
+    } else {
+      std::fprintf(stderr, "usage: step_cost [--steps N] [--json FILE] [--callgrind CONTROLLER] "
+                           "[--list]\n");
       return 2;
     }
   }

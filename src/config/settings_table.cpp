@@ -174,6 +174,15 @@ bool is_word_key(const std::string& key) {
   return false;
 }
 
+std::string controller_names() {
+  std::string names;
+  for (int i = 0; i < NASMC_CONTROLLER_TYPE_COUNT; ++i) {
+    if (i) names += ", ";
+    names += nasmc_controller_type_name(static_cast<nasmc_controller_type>(i));
+  }
+  return names;
+}
+
 std::string robot_names() {
   std::string names;
   for (int i = 0; i < NASMC_ROBOT_COUNT; ++i) {
@@ -316,8 +325,8 @@ void set_controller_word(nasmc_settings* s, const std::string& key,
   if (key == "controller") {
     const nasmc_controller_type t = nasmc_controller_type_from_name(value.c_str());
     if (t == NASMC_CONTROLLER_TYPE_COUNT)
-      throw ConfigError("'controller' must be one of nasmc, smc, pid, kinematic, "
-                        "oracle, adaptive (got '" + value + "')");
+      throw ConfigError("'controller' must be one of " + controller_names() + " (got '" +
+                        value + "')");
     s->type = t;
   } else if (key == "adaptation.f_structure") {
     if (value == "increment")

@@ -46,8 +46,9 @@ const std::vector<Variant>& variants() {
 void usage(std::ostream& os) {
   os << "usage: nasmc_sim --scenario FILE.yaml [--controller NAME|all] [--config FILE]\n"
         "                 [--csv OUT.csv] [--json] [--lcm [URL]] [--lcm-channel NAME]\n"
-        "  NAME: nasmc, nasmc_plain, nasmc_gradient, smc, pid, kinematic, adaptive,\n"
-        "        oracle, or all\n"
+        "  NAME:";
+  for (const Variant& v : variants()) os << " " << v.label << ",";
+  os << " or all\n"
         "  --config   controller settings (default: the package's config/nasmc.yaml)\n"
         "  --csv      every step of every controller run, one row per step\n"
         "  --json     one JSON object with the metrics instead of the table\n"
