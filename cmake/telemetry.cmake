@@ -117,6 +117,9 @@ install(DIRECTORY ${NASMC_LCM_PYTHON_DIR}/
 install(PROGRAMS scripts/nasmc-plot scripts/nasmc-spy scripts/nasmc-lcm-logger
   scripts/nasmc-telemetry-soak
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# nasmc-plot imports it from its own directory.
+install(FILES scripts/nasmc_telemetry_log.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_telemetry
