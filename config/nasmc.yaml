@@ -69,7 +69,7 @@ adaptation:                # (17)-(19), (28)-(30)
                            # Wdelta follows (30) under both.
   signal: surface          # what drives the gradient laws: surface: S_i(k) as printed; prediction: x(k) - x_hat(k)
   gamma_f: 0.2             # gamma_1 [-] of (28), law gradient only
-  gamma_g: 0.5             # gamma_2 [1/(m/s)] of (29), law gradient only
+  gamma_g: 0.5             # gamma_2 [(m/s)^-2] of (29), law gradient only
   gamma_delta: 0.0001      # gamma_3 [-] of (30). Small: with f and g fitted, little is left for Wdelta
   g_init: [1.0, 1.0]       # g_hat(0) [-]: with f_structure relative, the share of the gap v - x the
                            # speed closes in a sample; 1 (all of it) is above any Pioneer's T0/theta1
@@ -127,6 +127,8 @@ pid:                       # u = x_ref + kp e_p + ki sum(e_p T0) + kd de_p/T0, e
   ki: [3.2783333, 3.575]      # th4/0.3, th6/0.3 [1/s]
   kd: [0.0, 0.0]              # [s]: off, a first-order channel needs no D and it amplifies odometry noise
 
+# Robots by name are the sets identified by De La Cruz and Carelli (2008) and Martins et al.
+# (2008); theta: [th1 .. th6] in [s, s, s m/rad^2, -, s/m, -] gives any other.
 nominal:                   # the nominal robot: smc's f and g of (2); pid, kinematic and smc predict
   robot: p2_with_computer  # across the command delay with it. Or theta: [th1 .. th6]
 

@@ -15,7 +15,8 @@ constexpr double kTight = 1e-12;
 constexpr double kHand = 1e-9;   // hand values carry ~12 digits
 constexpr double kPi = 3.14159265358979323846;
 
-// Pioneer 2 with on-board computer (FACTS.md).
+// Pioneer 2 with on-board computer, as identified by the same group
+// (De La Cruz and Carelli 2008; Martins et al. 2008).
 const double kP2Theta[6] = {0.3037, 0.2768, -0.0004018,
                             0.9835, 0.003818, 1.0725};
 

@@ -42,9 +42,11 @@ void set_controller_setting(nasmc_settings* s, const std::string& key,
 std::vector<double> get_controller_setting(const nasmc_settings& s,
                                            const std::string& key);
 
-// Non-numeric settings: "controller" (type name), "f_structure"
-// ("increment" | "plain"), "oracle_robot"/"adaptive_robot" (robot names of
-// nasmc_robot_name) go through this one.
+// Non-numeric settings go through this one: "controller" (a
+// nasmc_controller_type_name), "adaptation.f_structure" ("increment" |
+// "plain" | "relative"), "adaptation.signal" ("surface" | "prediction"),
+// "adaptation.law" ("rls" | "gradient"), and "nominal.robot",
+// "oracle.robot", "adaptive.robot" (a nasmc_robot_name).
 void set_controller_word(nasmc_settings* s, const std::string& key,
                          const std::string& value);
 

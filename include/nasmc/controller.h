@@ -1,179 +1,24 @@
-/*
- * nasmc/controller.h - the cascade controller: kinematic controller (3)
- * followed by a dynamic controller chosen by nasmc_settings.type:
+/**
+ * @file nasmc/controller.h
+ * @brief The cascade controller: the kinematic controller (3) followed by
+ * the dynamic law nasmc_settings.type selects (NA-SMC, SMC, PID, kinematic
+ * only, oracle, adaptive compensation).
  *
- *   NASMC_NASMC     neuro-adaptive sliding mode control, eqs. (6)-(19),
- *                   (28)-(30), (46): the paper's controller
- *   NASMC_SMC       the same law without learning, with the nominal
- *                   robot's f and g (nominal_theta)
- *   NASMC_PID       a discrete PID on each speed channel
- *   NASMC_KINEMATIC x_ref sent to the robot as it is
- *   NASMC_ORACLE    eq. (13) with the true plant's f and g, plus the robust
- *                   term (46) when enabled: it differs from the NA-SMC only
- *                   in knowing f and g (and assuming delta = 0)
- *   NASMC_ADAPTIVE  adaptive dynamic compensation (Martins et al. 2008)
+ * Equation numbers are the discrete-time NA-SMC paper's. doc/design.md
+ * derives every step, sets the paper's equations beside the implemented
+ * ones and holds the full symbol table with units.
  *
- * Legend: code name -> paper symbol (equation), unit.
- *   t0                       T0, sample time (1)-(2) [s]
- *   a                        a, control point offset (1) [m]
- *   kinematic.gain           k_x, k_y (3) [-]
- *   kinematic.saturation     b_x, b_y (3) [m]
- *   out.x_ref                x_ref(k) = (x1ref^k, x2ref^k) (3),(5) [m/s, rad/s]
- *   out.x_ref_next           x_ref(k+1), from the pose predicted by (1)
- *   out.e                    e(k) = x(k) - x_ref(k) (5)
- *   lambda                   lambda_i (6); rho = diag(lambda_i T0 - 1) (7)
- *   out.s                    S(k) = e(k) + lambda sum_{i<k} e(i) T0 (6)
- *   alpha                    alpha_i, diagonal of A (11), 0 < alpha_i T0 <= 1
- *   eta                      eta_i (11) [m/s^2, rad/s^2]: eta T0 sign(S)
- *   rbf                      phi(x_bar), psi(S_bar) (14), m = 5 neurons
- *   state.w_f                W_f^T (17), 2 x m
- *   state.w_g                diag of W_g^T = g_hat (18); off-diagonals of
- *                            g are zero in (4), so only the diagonal is kept
- *   state.w_delta            W_delta^T (19), 2 x m
- *   gamma_f/g/delta          gamma_1, gamma_2, gamma_3 (28)-(30)
- *   bound_f, bound_delta     sigma_f, sigma_delta: ||W_fi||, ||W_deltai||
- *                            bounds of the compact set chi_W (Sec. 4.3)
- *   g_min, g_max             g_hat_i in [g_min, g_max]: sigma_g, sign kept
- *   robust_alpha0            alpha_0 of (41) [m/s]: designer's bound on the
- *                            one-step residual of (27)
- *   robust_gain              kappa_Delta: u_Delta = -kappa_Delta Delta sign(S),
- *                            Delta of (46); 1 = as printed
- *   rls_forgetting           mu, forgetting factor of the least squares
- *                            law (not in the paper; see step 4)
- *   rls_initial_covariance,  P_i(0) = p0 I and the cap on trace(P_i)
- *   rls_max_trace
- *   leakage                  sigma of the sigma-modification (not in the
- *                            paper): W_f, W_delta shrink by 1 - sigma per
- *                            update, so directions nothing excites do not
- *                            drift
- *   out.u_delta              u_Delta = -Delta sign(S) (16),(46)
- *   out.u                    u(k) (16), the speed command [m/s, rad/s]
- *   out.f_hat, g_hat,        f_hat (17), g_hat (18), delta_hat (19)
- *   delta_hat
- *
- * Causal order of one NA-SMC step k (all inside nasmc_controller_step):
- *  0. The firmware model (see "What the robot applied" below) takes x(k):
- *     the limit detector and the delay estimate update, and the sample is
- *     judged fit to teach each channel or not.
- *  1-2. With a command delay d, u(k) meets the robot at k+d: the speeds
- *     x_hat(k+1..k+d) are rolled out from the measured x(k) with the
- *     controller's own model and the commands in flight v(k..k+d-1), the
- *     pose with (1) (no slip); x_ref(k+d) from (3) at the predicted pose
- *     with r_ref(k+d), r_ref(k+d+1), and x_ref(k+d+1) one sample on
- *     (nasmc_input.ref carries r_ref up to k+d+2; beyond ref_count it is
- *     extrapolated). With d = 0 this is (3) at the measured pose and at the
- *     pose (1) predicts. out.x_ref and out.e are those of k+d; out.pose_error
- *     is the measured r~(k).
- *  3. e = x_hat(k+d) - x_ref(k+d) (5) and S (6) from the integral of e.
- *  4. Adaptation in practical form: the first measurement that shows the
- *     effect of v(k-1), the command the firmware applied in k-1 -> k, is
- *     x(k), so every update uses the regressors of step k-1 (measured, not
- *     predicted). The error signal s_i(k) is S_i(k) as printed, or with
- *     adaptation_signal = NASMC_ADAPT_PREDICTION the one-step prediction
- *     error r_i(k) = x_i(k) - x_hat_i(k), x_hat(k) = f_hat + g_hat v(k-1) +
- *     delta_hat of step k-1: by (27) r is the approximation error alone,
- *     without the designed decay of S and the jumps of x_ref at corners.
- *     adaptation_law = NASMC_LAW_GRADIENT, (28)-(30):
- *       W_fi     += gamma_1 s_i(k) phi(x_bar(k-1))
- *       g_hat_i  += gamma_2 s_i(k) q_g
- *       W_deltai += gamma_3 s_i(k) psi(S_bar(k-1))
- *     adaptation_law = NASMC_LAW_RLS (default): [W_fi, g_hat_i] is the
- *     exponentially weighted least squares fit of x_i(k) on the regressor
- *     q = [phi(x_bar(k-1)), q_g], updated from r_i(k):
- *       K = P q / (mu + q^T P q),  [W_fi, g_hat_i] += K r_i(k),
- *       P = (P - K q^T P) / mu,    trace(P) capped at rls_max_trace,
- *     and W_deltai by (30) as above. q_g = v_i(k-1), or v_i(k-1) - x_i(k-1)
- *     with f_structure = NASMC_F_RELATIVE (default). The gradient law
- *     moves the weights along one regressor at a time, so with the strongly
- *     correlated Gaussian features it learns f and g slowly and trades one
- *     for the other; least squares decorrelates them and needs no step
- *     size. The Lyapunov argument (31)-(48) covers the gradient law only.
- *     Then W_fi, W_deltai *= 1 - leakage, and projection onto chi_W.
- *     The five wide Gaussians are nearly collinear over the operating
- *     range, so the fit needs large weights of opposite signs, and noise
- *     walks the weights along the combinations that leave f_hat unchanged;
- *     the leakage stops that walk (10^7-step soak).
- *  5. Regressors of step k+d: x_bar = [x_hat(k+d), x_hat(k+d-1),
- *     x_ref(k+d+1), v(k+d-1)], S_bar = [S, S(-1), x_ref(k+d+1), v(k+d-1)]
- *     (the applied command of the previous sample in place of the printed
- *     u(k), which does not exist yet).
- *  6. Control law (16) with (17)-(19) and u_Delta of (46) times
- *     kappa_Delta: at kappa_Delta = 1, Delta ~ |S| sqrt(1 + 2 alpha T0)
- *     makes S overshoot zero every sample (S(k+1) ~ -0.38 S(k) at
- *     alpha T0 = 0.2), which a command delay or the rate limit turns into
- *     an oscillation.
- *  7. Limits: rate from v(k+d-1), the command the firmware will be at when
- *     u(k) arrives, at the limit in effect; rate from u(k-1) as sent at the
- *     configured max_accel (a hard bound on the commands themselves; after
- *     a stop, from zero); magnitude (max_speed). A clipped channel does not
- *     integrate e (anti-windup), nor does one whose robot lags the model.
- *  8. Reference governor (governor_enabled): when commands are clipped
- *     while the pose error grows (and exceeds 3 cm) for 3 samples, the rate
- *     of the reference clock drops by 0.1 a sample towards governor_min_rate;
- *     afterwards it rises to governor_max_rate until the lag is made up. The
- *     lag stays in [0, governor_max_lag]; the caller evaluates r_ref at
- *     t - out.reference_lag, spaced out.reference_rate T0.
- *
- * What the robot applied (the firmware model, firmware.c). The firmware
- * applies v(k) = u(k-d), rate limited from v(k-1) at the acceleration
- * limit in effect and clipped to max_speed; the core keeps the commands in
- * flight and v, and uses v wherever the paper has u: in the regressors,
- * the one-step prediction, both laws and the rollout across the delay.
- * Samples that teach nothing (learn = 0 for the channel):
- *  - the first NASMC_DETECT_WINDOW + 1 after reset, before the limit
- *    detector can judge a sample;
- *  - two after the model's firmware clamped a command (v != u(k-d): the
- *    model's limit may be the wrong one);
- *  - d + 2 after a rejected input (its zero goes to the firmware like any
- *    command, which ramps down to it at its limit) and 11 after
- *    nasmc_controller_notify_stopped (the robot was sent zero for an
- *    unknown time: the model restarts from the measured speed);
- *  - d + 2 after the delay estimate changed;
- *  - those in which the robot lags the model: the model's applied command
- *    ramps at half the limit or more over NASMC_DETECT_WINDOW samples while
- *    the measured speed moves 1.6 times slower with a flat acceleration (a
- *    firmware ramp; a first-order lag's acceleration grows towards the
- *    command's), or moves the other way.
- * Such samples do not wind up S either (anti-windup, step 7).
- * Limits it was not told (detect_limits): five lagging samples in a row
- * lower the limit in effect to 1.15 times the fastest acceleration seen in
- * them (never below detect_floor nor 0.3 max_accel), set
- * NASMC_STATUS_LIMIT_OBSERVED and
- * restart the model's applied command from the measured speed; five
- * samples in which the robot follows a ramp at the limit in effect (0.9 of
- * it or more) raise it by 10 %, up to max_accel.
- * Delay (delay_steps = NASMC_DELAY_AUTO): every candidate j = 0..4 keeps
- * its own firmware model v_j and fits dx = b_j (v_j(k-1) - x(k-1)) by
- * scalar least squares (forgetting 0.99); the candidate with the smallest
- * a priori errors, 1.5 times smaller than the current one's for 30 samples
- * in a row (samples in which the robot lags do not count), moves the
- * estimate one sample towards it. It starts at 1 (a Pioneer's command
- * takes effect one or two packets later).
- * Kinematic gains: with a limit in effect below kinematic_design_accel,
- * or a robot slower than kinematic_design_gain (the controller's g_hat or
- * model g per channel), gain and saturation of (3) scale by sqrt(smallest
- * ratio).
- *
- * Baseline details. Every controller gets the same firmware model, delay
- * predictor (its own model: the nominal robot for smc, pid and kinematic,
- * theta_hat for adaptive, the true one for the oracle), limits and
- * anti-windup. SMC: (16) with the nominal robot's f and g of (2), no
- * learning. PID: integral over i < k with the same anti-windup,
- * derivative 0 on the first step. ADAPTIVE: dv_c/dt is the forward
- * difference (x_ref(k+1) - x_ref(k))/T0; theta_hat is updated after the
- * command, skipped when a channel was clipped, a sample may not teach
- * (the firmware model, above) or adaptation is frozen,
- * and th1, th2 are floored at 0.01 s. out.s is 0 for PID, KINEMATIC and
- * ADAPTIVE; NASMC_STATUS_ADAPTATION_FROZEN is set on every step without a
- * weight update (every step of a non-learning controller).
- *
- * f_structure: NASMC_F_INCREMENT (default) uses f_hat = x(k) + W_f^T phi,
- * so the network learns only the increment f(x) - x, which is small at
- * T0 = 0.1 s; NASMC_F_PLAIN is (17) as printed, f_hat = W_f^T phi. No robot
- * parameter enters either form.
+ * Symbols: T0 sample time [s]; a control point offset [m]; x = (x1, x2)
+ * measured linear and angular speed [m/s, rad/s]; u the command sent and
+ * v the command the firmware applied; d the command delay [samples];
+ * r, r_ref the control point and its reference [m]; x_ref the speed
+ * reference (3); e = x - x_ref (5); S the sliding surface (6); phi, psi
+ * the RBF features (14); W_f, g_hat = W_g, W_delta the weights of the
+ * estimates f_hat, g_hat, delta_hat (17)-(19). Index 0 of every 2-vector
+ * is the linear channel, index 1 the angular one.
  *
  * Real-time contract: no allocation, no I/O, no clock, no blocking; T0 and
- * every input come in through settings and nasmc_input.
+ * every input come in through the settings and nasmc_input.
  */
 #ifndef NASMC_CONTROLLER_H
 #define NASMC_CONTROLLER_H
@@ -223,14 +68,14 @@ typedef enum {
 typedef enum {
     NASMC_ADAPT_SURFACE = 0, /* (28)-(30) as printed: driven by S_i(k) */
     NASMC_ADAPT_PREDICTION   /* driven by the one-step speed prediction
-                                error x(k) - x_hat(k), see below */
+                                error x(k) - x_hat(k) (doc/design.md) */
 } nasmc_adaptation_signal;
 
 /* How W_f and g_hat learn; W_delta always follows (30). */
 typedef enum {
     NASMC_LAW_GRADIENT = 0, /* (28)-(29) as printed, driven by the signal */
     NASMC_LAW_RLS           /* recursive least squares on the one-step
-                               prediction error, see below */
+                               prediction error (doc/design.md) */
 } nasmc_adaptation_law;
 
 /* Parameters one channel's least squares estimates: [W_fi, g_hat_i]. */
@@ -305,9 +150,11 @@ typedef struct {
     double governor_max_lag;   /* bound on the clock's lag [s], > 0 */
 
     /* Sliding surface and reaching law, (6)-(16). */
-    double lambda[2];
-    double alpha[2];
-    double eta[2];
+    double lambda[2]; /* lambda_i of (6) [1/s], lambda T0 <= 1 */
+    double alpha[2];  /* alpha_i of A in (11) [1/s], 0 < alpha T0 <= 1: the
+                         paper asks |alpha_i| <= 1, the discrete law needs
+                         alpha T0 <= 1 */
+    double eta[2];    /* eta_i of (11) [m/s^2, rad/s^2] */
     double boundary_layer[2]; /* 0: sign(S) as in the paper; > 0: S/phi
                                  saturated at 1 inside |S| < phi */
 
@@ -324,11 +171,13 @@ typedef struct {
     nasmc_adaptation_law adaptation_law;
     nasmc_rbf rbf_f;     /* phi over x_bar */
     nasmc_rbf rbf_delta; /* psi over S_bar */
-    double gamma_f, gamma_g, gamma_delta; /* >= 0 */
+    /* gamma_1 [-], gamma_2 [(m/s)^-2, (rad/s)^-2], gamma_3 [-]; >= 0 */
+    double gamma_f, gamma_g, gamma_delta;
     double bound_f, bound_delta;          /* sigma_f, sigma_delta, > 0 */
     double g_min, g_max;                  /* 0 < g_min < g_max */
     double g_init[2];                     /* g_hat(0), in [g_min, g_max] */
-    double rls_forgetting;         /* forgetting factor mu, in [0.5, 1] */
+    double rls_forgetting;         /* forgetting factor mu, in [0.5, 1] (not
+                                      in the paper: doc/design.md, step 4) */
     double rls_initial_covariance; /* P_i(0) = p0 I, > 0 */
     double rls_max_trace;          /* trace(P_i) capped here, > 0 */
     double leakage;                /* sigma in [0, 0.1]: W_f, W_delta *= 1 - sigma
@@ -471,88 +320,96 @@ typedef struct {
     char message[NASMC_ERROR_MESSAGE_LEN]; /* names the setting */
 } nasmc_error_info;
 
-/* Default settings: every value documented in config/nasmc.yaml. */
+/** @brief Default settings; config/nasmc.yaml documents every value. */
 void nasmc_settings_default(nasmc_settings *s);
 
-/* Checks every setting; on error fills info (if not NULL). */
+/** @brief Checks every setting; on error fills info (if not NULL) with a
+ * message naming the setting. */
 nasmc_error nasmc_settings_validate(const nasmc_settings *s,
                                     nasmc_error_info *info);
 
-/* Validates, copies settings, caches constants, then reset(). */
+/** @brief Validates and copies the settings, derives the cache, then
+ * nasmc_controller_reset(). */
 nasmc_error nasmc_controller_init(nasmc_controller *c,
                                   const nasmc_settings *s,
                                   nasmc_error_info *info);
 
-/* Clears the state: weights to their seeded initial values, integrals and
- * memories to zero. Settings are kept. */
+/** @brief Clears the state: weights to their seeded initial values,
+ * integrals and memories to zero; the settings are kept. */
 void nasmc_controller_reset(nasmc_controller *c);
 
-/* One control step. Rejects a non-finite or implausible input (see
- * NASMC_SPEED_PLAUSIBILITY): u = 0 (a stop, not
- * rate limited), weights, S, integrals and regressor memories untouched;
- * the zero command is remembered for the rate limit and the next step
- * takes no weight update (have_prev and clipped_prev are cleared). */
+/** @brief One control step: the command for in, and what led to it.
+ * A non-finite or implausible input (NASMC_SPEED_PLAUSIBILITY) is
+ * rejected: u = 0 (a stop, not rate limited), weights, S, integrals and
+ * regressor memories untouched; the zero is remembered for the rate limit
+ * and the next step takes no weight update. A NULL c or in gives the
+ * same stop with NASMC_STATUS_INPUT_REJECTED; a NULL out does nothing. */
 void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in,
                            nasmc_output *out);
 
-/* The robot was sent zero by someone else (a driver fault, a stop, stale
- * odometry): the next step rate-limits from zero and takes no weight
- * update. What a rejected input does to the state, without a step. */
+/** @brief The robot was sent zero by someone else (a driver fault, a
+ * stop, stale odometry): the next step rate-limits from zero and takes no
+ * weight update. */
 void nasmc_controller_notify_stopped(nasmc_controller *c);
 
-/* New speed and acceleration limits (the driver's, read at run time):
- * validated like init; the learned state is kept and the observed limit
- * starts again from the new max_accel. */
+/** @brief New speed and acceleration limits (the driver's, read at run
+ * time), as nasmc_controller_update_settings takes them; the observed
+ * limit starts again from the new max_accel. */
 nasmc_error nasmc_controller_set_limits(nasmc_controller *c,
                                         const double max_speed[2],
                                         const double max_accel[2],
                                         nasmc_error_info *info);
 
-/* New settings without a reset: validated like init; the learned state
- * (weights, integrals, memories, the firmware model) is kept, the weights
- * brought into the new chi_W, and the observed limit starts again from
- * max_accel when a limit or delay_steps changed. type and t0 change only
- * with init. */
+/** @brief New settings without a reset, validated like init.
+ * The learned state (weights, integrals, memories, the firmware model) is
+ * kept, the weights brought into the new chi_W, and the observed limit
+ * starts again from max_accel when a limit or delay_steps changed. type
+ * and t0 change only with init. */
 nasmc_error nasmc_controller_update_settings(nasmc_controller *c,
                                              const nasmc_settings *s,
                                              nasmc_error_info *info);
 
-/* Starts from given weights (trained in an earlier run): w_f and w_delta
- * are 2 x neurons, row by row, w_g the two g_hat. Refused unless neurons
- * is NASMC_NEURONS, every weight is finite, g_hat lies in [g_min, g_max]
- * and each row within the projection bound of the settings. */
+/** @brief Starts from given weights (trained in an earlier run).
+ * w_f and w_delta are 2 x neurons, row by row, w_g the two g_hat. Refused
+ * unless neurons is NASMC_NEURONS, every weight is finite, g_hat lies in
+ * [g_min, g_max] and each row within the projection bound of the
+ * settings. */
 nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
                                          const double *w_f, const double w_g[2],
                                          const double *w_delta,
                                          nasmc_error_info *info);
 
-/* Replaces the oracle's model (simulation: load changes); refused, the
- * old one kept, when theta would not pass nasmc_settings_validate. */
+/** @brief Replaces the oracle's model (simulation: load changes); refused,
+ * the old one kept, when theta would not pass nasmc_settings_validate. */
 nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c,
                                               const nasmc_theta *theta,
                                               nasmc_error_info *info);
 
-/* The input of one step: pose and speeds as measured, r_ref at
- * time + j spacing for j < NASMC_REF_SAMPLES, no freeze. time is the
- * reference's clock [s], spacing its advance per sample (T0 times the
- * governor's reference_rate). */
+/** @brief The input of one step: pose and speeds as measured, r_ref at
+ * time + j spacing for j < NASMC_REF_SAMPLES, no freeze.
+ * time is the reference's clock [s] (t - reference_lag with the
+ * governor), spacing its advance per sample (reference_rate T0). */
 void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[2],
                       const nasmc_trajectory *trajectory, double time,
                       double spacing);
 
-/* Name of status bit i ("input_rejected" for NASMC_STATUS_INPUT_REJECTED,
- * 1 << 0, ...); NULL beyond NASMC_STATUS_BIT_COUNT. */
+/** @brief Name of status bit i ("input_rejected" for 1 << 0, ...), as
+ * the STATUS_ constants of the message and the telemetry spell it in
+ * upper case; NULL beyond NASMC_STATUS_BIT_COUNT. */
 const char *nasmc_status_bit_name(int bit);
 
+/** @brief The controller's name ("nasmc", "smc", ...): the one list of
+ * names, which YAML files, topics and telemetry use; "unknown" beyond. */
 const char *nasmc_controller_type_name(nasmc_controller_type t);
-/* Returns NASMC_CONTROLLER_TYPE_COUNT for an unknown name. */
+/** @brief The type of a name; NASMC_CONTROLLER_TYPE_COUNT if unknown. */
 nasmc_controller_type nasmc_controller_type_from_name(const char *name);
 
-/* RBF layer (14). z and out have NASMC_RBF_INPUTS / NASMC_NEURONS. */
+/** @brief RBF layer (14): in has NASMC_RBF_INPUTS values, out gets
+ * NASMC_NEURONS activations. */
 void nasmc_rbf_eval(const nasmc_rbf *rbf, const double in[NASMC_RBF_INPUTS],
                     double out[NASMC_NEURONS]);
 
-/* IMC tuning of a PI on the nominal linearised channel
+/** @brief IMC tuning of a PI on the nominal linearised channel
  * th_a dx/dt = -th_b x + u: kp = th_a / tau_c, ki = th_b / tau_c. */
 void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp,
                         double *ki);

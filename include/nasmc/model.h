@@ -6,7 +6,8 @@
  * speed command sent to the robot; r = [rx, ry] the control point, a [m]
  * ahead of the wheel axle on the robot's heading psi [rad].
  *
- * Identified parameters theta (FACTS: Martins et al. 2008):
+ * Identified parameters theta of the velocity-input model (De La Cruz and
+ * Carelli 2008; Martins et al. 2008):
  *   du/dt = (th3/th1) w^2 - (th4/th1) u + u_ref/th1
  *   dw/dt = -(th5/th2) u w - (th6/th2) w + w_ref/th2
  * Euler at T0 gives eq. (2) with
@@ -35,7 +36,8 @@ typedef struct {
     double kappa[6];
 } nasmc_kappa;
 
-/* Identified robots of FACTS.md. */
+/* Robots identified in De La Cruz and Carelli (2008) and Martins et al.
+ * (2008); theta in the units of nasmc_theta. */
 typedef enum {
     NASMC_ROBOT_P2_WITH_COMPUTER = 0, /* default robot */
     NASMC_ROBOT_P2_WITHOUT_COMPUTER,

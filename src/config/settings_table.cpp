@@ -26,6 +26,10 @@ Entry real(const std::string& key, int count, const std::string& unit,
                [f](nasmc_settings* s) -> void* { return f(s); }};
 }
 
+// th1..th6 of the velocity-input model of De La Cruz and Carelli (2008)
+// and Martins et al. (2008), whose identified robots nasmc_robot_name lists.
+const char kThetaUnits[] = "s, s, s m/rad^2, -, s/m, -";
+
 const std::vector<Entry>& table() {
   static const std::vector<Entry> entries = {
       real("sample_time", 1, "s", "T0 of eqs. (1)-(2)",
@@ -66,7 +70,8 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return &s->governor_max_lag; }),
       real("sliding.lambda", 2, "1/s", "lambda_i of (6)",
            [](nasmc_settings* s) { return s->lambda; }),
-      real("sliding.alpha", 2, "1/s", "alpha_i of A in (11), alpha T0 <= 1",
+      real("sliding.alpha", 2, "1/s",
+           "alpha_i of A in (11), alpha T0 <= 1 (the paper's |alpha| <= 1, relaxed)",
            [](nasmc_settings* s) { return s->alpha; }),
       real("sliding.eta", 2, "m/s^2, rad/s^2", "eta_i of (11)",
            [](nasmc_settings* s) { return s->eta; }),
@@ -84,7 +89,7 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return s->robust_max; }),
       real("adaptation.gamma_f", 1, "-", "gamma_1 of (28)",
            [](nasmc_settings* s) { return &s->gamma_f; }),
-      real("adaptation.gamma_g", 1, "1/(m/s)", "gamma_2 of (29)",
+      real("adaptation.gamma_g", 1, "(m/s)^-2", "gamma_2 of (29)",
            [](nasmc_settings* s) { return &s->gamma_g; }),
       real("adaptation.gamma_delta", 1, "-", "gamma_3 of (30)",
            [](nasmc_settings* s) { return &s->gamma_delta; }),
@@ -130,11 +135,11 @@ const std::vector<Entry>& table() {
            [](nasmc_settings* s) { return s->pid_ki; }),
       real("pid.kd", 2, "s", "derivative gains",
            [](nasmc_settings* s) { return s->pid_kd; }),
-      real("nominal.theta", 6, "FACTS units", "the nominal robot's theta (smc's f and g)",
+      real("nominal.theta", 6, kThetaUnits, "the nominal robot's theta (smc's f and g)",
            [](nasmc_settings* s) { return s->nominal_theta.theta; }),
-      real("oracle.theta", 6, "FACTS units", "the true robot's theta",
+      real("oracle.theta", 6, kThetaUnits, "the true robot's theta",
            [](nasmc_settings* s) { return s->oracle_theta.theta; }),
-      real("adaptive.theta_init", 6, "FACTS units", "theta_hat at start",
+      real("adaptive.theta_init", 6, kThetaUnits, "theta_hat at start",
            [](nasmc_settings* s) { return s->adaptive_theta_init.theta; }),
       real("adaptive.k", 2, "1/s", "K of sigma",
            [](nasmc_settings* s) { return s->adaptive_k; }),

@@ -1,6 +1,6 @@
 /* The core's model of the Pioneer firmware between command and wheels:
  * the command delay, the acceleration limit in effect, and what the
- * measured speeds say about both (see controller.h, "What the robot
+ * measured speeds say about both (doc/design.md, "What the robot
  * applied"). */
 #include <math.h>
 #include <string.h>
