@@ -13,18 +13,20 @@
 
 namespace {
 
+// A controller of the default settings after `steps` samples on the
+// default robot and pentagon: a learned state to keep or lose.
 nasmc_controller started_controller(nasmc_controller_type type, int steps) {
-  nasmc_settings s;
-  nasmc_settings_default(&s);
-  s.type = type;
-  nasmc_controller c;
-  EXPECT_EQ(nasmc_controller_init(&c, &s, nullptr), NASMC_OK);
   nasmc_plant_settings ps;
   nasmc_plant_settings_default(&ps);
   nasmc_plant plant;
   EXPECT_EQ(nasmc_plant_init(&plant, &ps, nullptr, 0), 0);
   nasmc_trajectory t;
   nasmc_trajectory_default(&t);
+  nasmc_settings s;
+  nasmc_settings_default(&s);
+  s.type = type;
+  nasmc_controller c;
+  EXPECT_EQ(nasmc_controller_init(&c, &s, nullptr), NASMC_OK);
   for (int k = 0; k < steps; ++k) {
     nasmc_odometry o;
     nasmc_plant_measure(&plant, &o);

@@ -179,23 +179,22 @@ bool is_word_key(const std::string& key) {
   return false;
 }
 
-std::string controller_names() {
+// "a, b, c": the names of codes 0 .. count-1.
+template <typename Code>
+std::string listed_names(int count, const char* (*name_of)(Code)) {
   std::string names;
-  for (int i = 0; i < NASMC_CONTROLLER_TYPE_COUNT; ++i) {
+  for (int i = 0; i < count; ++i) {
     if (i) names += ", ";
-    names += nasmc_controller_type_name(static_cast<nasmc_controller_type>(i));
+    names += name_of(static_cast<Code>(i));
   }
   return names;
 }
 
-std::string robot_names() {
-  std::string names;
-  for (int i = 0; i < NASMC_ROBOT_COUNT; ++i) {
-    if (i) names += ", ";
-    names += nasmc_robot_name(static_cast<nasmc_robot_id>(i));
-  }
-  return names;
+std::string controller_names() {
+  return listed_names(NASMC_CONTROLLER_TYPE_COUNT, nasmc_controller_type_name);
 }
+
+std::string robot_names() { return listed_names(NASMC_ROBOT_COUNT, nasmc_robot_name); }
 
 const nasmc_theta* robot_by_name(const std::string& name) {
   for (int i = 0; i < NASMC_ROBOT_COUNT; ++i)

@@ -135,12 +135,20 @@ static void command_kinematic(nasmc_controller *c, const nasmc_step_context *ctx
     (void)out;
 }
 
-const nasmc_law nasmc_law_pid = {nasmc_model_nominal, nasmc_predict_known,
-                                 nasmc_speed_gain_known, NULL, command_pid,
-                                 after_limit_pid, NULL, 1, 0};
-const nasmc_law nasmc_law_kinematic = {nasmc_model_nominal, nasmc_predict_known,
-                                       nasmc_speed_gain_known, NULL, command_kinematic,
-                                       NULL, NULL, 0, 0};
-const nasmc_law nasmc_law_adaptive = {model_adaptive, nasmc_predict_known,
-                                      nasmc_speed_gain_known, NULL, command_adaptive,
-                                      after_limit_adaptive, NULL, 0, 0};
+/* The three predict with the model they know and learn nothing from x(k)
+ * before the command. */
+const nasmc_law nasmc_law_pid = {.known_model = nasmc_model_nominal,
+                                 .predict = nasmc_predict_known,
+                                 .speed_gain = nasmc_speed_gain_known,
+                                 .command = command_pid,
+                                 .after_limit = after_limit_pid,
+                                 .own_integral = 1};
+const nasmc_law nasmc_law_kinematic = {.known_model = nasmc_model_nominal,
+                                       .predict = nasmc_predict_known,
+                                       .speed_gain = nasmc_speed_gain_known,
+                                       .command = command_kinematic};
+const nasmc_law nasmc_law_adaptive = {.known_model = model_adaptive,
+                                      .predict = nasmc_predict_known,
+                                      .speed_gain = nasmc_speed_gain_known,
+                                      .command = command_adaptive,
+                                      .after_limit = after_limit_adaptive};

@@ -4,7 +4,6 @@
 #include "nasmc/controller.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -92,18 +91,6 @@ static nasmc_error null_argument(nasmc_error_info *info, const char *what)
     return NASMC_ERR_NULL;
 }
 
-static nasmc_error invalid(nasmc_error_info *info, const char *format, ...)
-{
-    if (info) {
-        va_list args;
-        va_start(args, format);
-        info->code = NASMC_ERR_INVALID_SETTING;
-        vsnprintf(info->message, sizeof(info->message), format, args);
-        va_end(args);
-    }
-    return NASMC_ERR_INVALID_SETTING;
-}
-
 /* Validated settings in place, with the constants derived from them. */
 static void install_settings(nasmc_controller *c, const nasmc_settings *s)
 {
@@ -182,12 +169,12 @@ static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s,
     nasmc_error err = nasmc_settings_validate(s, info);
     if (err != NASMC_OK) return err;
     if (s->type != c->settings.type)
-        return invalid(info, "controller type %s -> %s needs nasmc_controller_init",
-                       nasmc_controller_type_name(c->settings.type),
-                       nasmc_controller_type_name(s->type));
+        return nasmc_fail(info, "controller type %s -> %s needs nasmc_controller_init",
+                          nasmc_controller_type_name(c->settings.type),
+                          nasmc_controller_type_name(s->type));
     if (s->t0 != c->settings.t0)
-        return invalid(info, "sample_time %g -> %g needs nasmc_controller_init",
-                       c->settings.t0, s->t0);
+        return nasmc_fail(info, "sample_time %g -> %g needs nasmc_controller_init",
+                          c->settings.t0, s->t0);
     limits_restart = limits_restart || !same_limits(s, &c->settings);
     install_settings(c, s);
     keep_weights_in_bounds(c);
@@ -230,11 +217,11 @@ static nasmc_error check_weight_rows(const double *w, double bound, const char *
         double norm;
         for (j = 0; j < NASMC_NEURONS; ++j)
             if (!isfinite(row[j]))
-                return invalid(info, "%s[%d][%d] is not finite", name, i, j);
+                return nasmc_fail(info, "%s[%d][%d] is not finite", name, i, j);
         norm = sqrt(nasmc_dot(row, row, NASMC_NEURONS));
         if (norm > bound * (1.0 + 1e-12))
-            return invalid(info, "%s row %d has norm %g, outside the projection bound %g "
-                           "of the settings", name, i, norm, bound);
+            return nasmc_fail(info, "%s row %d has norm %g, outside the projection bound %g "
+                              "of the settings", name, i, norm, bound);
     }
     return NASMC_OK;
 }
@@ -249,12 +236,12 @@ nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
     if (!c || !w_f || !w_g || !w_delta) return null_argument(info, "controller or weights");
     s = &c->settings;
     if (neurons != NASMC_NEURONS)
-        return invalid(info, "weights for %d neurons, the controller has %d", neurons,
-                       NASMC_NEURONS);
+        return nasmc_fail(info, "weights for %d neurons, the controller has %d", neurons,
+                          NASMC_NEURONS);
     for (i = 0; i < 2; ++i)
         if (!(w_g[i] >= s->g_min && w_g[i] <= s->g_max))
-            return invalid(info, "g_hat outside [g_min, g_max] of the settings "
-                           "(g_hat[%d] = %g, range [%g, %g])", i, w_g[i], s->g_min, s->g_max);
+            return nasmc_fail(info, "g_hat outside [g_min, g_max] of the settings "
+                              "(g_hat[%d] = %g, range [%g, %g])", i, w_g[i], s->g_min, s->g_max);
     /* Weights trained under a larger bound lie outside this controller's
      * chi_W: they are another configuration's, not these. */
     err = check_weight_rows(w_f, s->bound_f, "W_f", info);

@@ -83,6 +83,9 @@ void nasmc_rls_reset(double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS], double p0);
 
 double nasmc_clamp(double v, double lo, double hi);
 
+/* NASMC_ERR_INVALID_SETTING, with the message in info if not NULL. */
+nasmc_error nasmc_fail(nasmc_error_info *info, const char *fmt, ...);
+
 /* The checks of nasmc_settings_validate for one theta (settings.c). */
 nasmc_error nasmc_theta_validate(const nasmc_theta *theta, const char *name,
                                  nasmc_error_info *info);

@@ -152,7 +152,7 @@ void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp,
     *ki = th_b / tau_c;
 }
 
-static nasmc_error fail(nasmc_error_info *info, const char *fmt, ...)
+nasmc_error nasmc_fail(nasmc_error_info *info, const char *fmt, ...)
 {
     if (info) {
         va_list ap;
@@ -166,7 +166,7 @@ static nasmc_error fail(nasmc_error_info *info, const char *fmt, ...)
 
 /* Checks lo < v < hi (or <= when the bound is inclusive). */
 #define REQUIRE(cond, ...) \
-    do { if (!(cond)) return fail(info, __VA_ARGS__); } while (0)
+    do { if (!(cond)) return nasmc_fail(info, __VA_ARGS__); } while (0)
 
 static int finite_positive(double v) { return isfinite(v) && v > 0.0; }
 static int finite_nonneg(double v) { return isfinite(v) && v >= 0.0; }

@@ -317,12 +317,19 @@ static nasmc_kappa model_oracle(const nasmc_controller *c)
     return nasmc_kappa_from_theta(&c->settings.oracle_theta, c->settings.t0);
 }
 
-const nasmc_law nasmc_law_nasmc = {NULL, predict_learned, speed_gain_learned,
-                                   adapt_weights, command_learned, NULL,
-                                   remember_prediction, 0, 1};
-const nasmc_law nasmc_law_smc = {nasmc_model_nominal, nasmc_predict_known,
-                                 nasmc_speed_gain_known, NULL, command_known,
-                                 NULL, NULL, 0, 1};
-const nasmc_law nasmc_law_oracle = {model_oracle, nasmc_predict_known,
-                                    nasmc_speed_gain_known, NULL, command_known,
-                                    NULL, NULL, 0, 1};
+const nasmc_law nasmc_law_nasmc = {.predict = predict_learned,
+                                   .speed_gain = speed_gain_learned,
+                                   .adapt = adapt_weights,
+                                   .command = command_learned,
+                                   .after_commit = remember_prediction,
+                                   .estimates = 1};
+const nasmc_law nasmc_law_smc = {.known_model = nasmc_model_nominal,
+                                 .predict = nasmc_predict_known,
+                                 .speed_gain = nasmc_speed_gain_known,
+                                 .command = command_known,
+                                 .estimates = 1};
+const nasmc_law nasmc_law_oracle = {.known_model = model_oracle,
+                                    .predict = nasmc_predict_known,
+                                    .speed_gain = nasmc_speed_gain_known,
+                                    .command = command_known,
+                                    .estimates = 1};
