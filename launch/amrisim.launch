@@ -26,7 +26,8 @@
   <arg name="ns" default="/"/>
   <arg name="urdf" default="$(find nasmc)/urdf/pioneer2dx.urdf"/>
   <arg name="trajectory" default="pentagon"/>
-  <arg name="trigger" default="timer"/>
+  <!-- odometry (as nasmc.launch) | timer -->
+  <arg name="trigger" default="odometry"/>
   <arg name="config" default="$(find nasmc)/config/nasmc.yaml"/>
   <arg name="overrides" default="$(find nasmc)/config/node.yaml"/>
   <arg name="read_driver_limits" default="true"/>

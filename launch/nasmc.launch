@@ -33,8 +33,12 @@
   <!-- Extra parameters on top of both files (a test's or a robot's). -->
   <arg name="overrides" default="$(find nasmc)/config/node.yaml"/>
   <arg name="trajectory" default="pentagon"/>
-  <!-- timer: step on a T0 timer; odometry: step on each odometry message. -->
-  <arg name="trigger" default="timer"/>
+  <!-- odometry: step on each odometry message (a real driver's packets are
+       the robot's clock); timer: on a T0 timer, whose phase against the
+       packets drifts: when it crosses them, every step uses a sample one
+       packet old (through RosAria on AMRISim: 2.9 mm RMS on a circle
+       instead of 1.2 mm, bench/results/amrisim.md). -->
+  <arg name="trigger" default="odometry"/>
   <!-- [s] wall period of the timing report; 0: only at shutdown. -->
   <arg name="report_period" default="0"/>
   <arg name="enable_motors" default="true"/>
