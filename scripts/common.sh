@@ -15,22 +15,23 @@ nasmc_build() {
   shift || true
   mkdir -p "$NASMC_WS/src"
   ln -sfn "$NASMC_ROOT" "$NASMC_WS/src/nasmc"
-  local force=()
+  local force=() underlay=""
   if [ -f "$NASMC_PIONEER_WS/devel/setup.bash" ]; then
     # Overlay RosAria's workspace so that rosaria is a package of this one's
     # environment; a workspace configured without it is configured again.
-    local nounset=0
-    [[ $- == *u* ]] && nounset=1
-    set +u
-    # shellcheck disable=SC1091
-    source "$NASMC_PIONEER_WS/devel/setup.bash"
-    [ "$nounset" = 1 ] && set -u
+    underlay="$NASMC_PIONEER_WS/devel/setup.bash"
     if [ -f "$NASMC_WS/devel/_setup_util.py" ] &&
        ! grep -qF "$NASMC_PIONEER_WS/devel" "$NASMC_WS/devel/_setup_util.py"; then
       force=(--force-cmake)
     fi
   fi
   (
+    if [ -n "$underlay" ]; then
+      set +u
+      # shellcheck disable=SC1090
+      source "$underlay"
+      set -u
+    fi
     cd "$NASMC_WS"
     catkin_make "${force[@]}" -j"$NASMC_JOBS" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
       -DCMAKE_BUILD_TYPE=Release "$@" >"$NASMC_WS/build.log" 2>&1 || {

@@ -37,53 +37,62 @@ SCENARIO = faultlib.PKG_DIR + '/config/scenarios/pentagon_disturbed.yaml'
 
 
 class DriverRestart(unittest.TestCase):
-    def test_driver_dies_and_comes_back(self):
+    def kill_and_restart(self, outage, node_params, restart_pose):
+        """30 s of tracking, the driver killed with SIGKILL, `outage` s of
+        /clock without it, started again at restart_pose(last odometry),
+        30 s more. Returns what the test needs to judge it."""
         rospy.init_node('driver_restart_test')
-        max_speed, max_accel, t0 = faultlib.limits()
-        timeout = rospy.get_param('/nasmc_node/odom_timeout')
         clock = faultlib.ClockDriver(start=1.0, step=0.01, real_time_factor=5.0)
         rec = faultlib.Recorder('/RosAria/cmd_vel', '/nasmc_node/state',
                                 '/RosAria/pose')
         sim_params = {'scenario_file': SCENARIO, 'publish_clock': False}
         sim = faultlib.start_simulator('RosAria', sim_params)
+        params = {'trigger': 'odometry'}
+        params.update(node_params)
         node = faultlib.start_controller(
             remaps={'odom': '/RosAria/pose', 'cmd_vel': '/RosAria/cmd_vel'},
-            params={'trigger': 'odometry'})
+            params=params)
+        run = {}
         try:
-            # 30 s of tracking.
             self.assertTrue(faultlib.wait_for(
                 lambda: any(s.trajectory_time >= 30.0 for s in rec.snapshot()[1]),
                 60), 'the node did not track for 30 s:\n' + node.text()[-3000:])
-            _, states, odometry = rec.snapshot()
-            rms_before, max_before, n_before = faultlib.rms_error(states, 10, 30)
-
-            # The driver dies.
+            run['before'] = faultlib.rms_error(rec.snapshot()[1], 10, 30)
             sim.send(signal.SIGKILL)
             sim.wait()
             killed_at = clock.time()
-            last_odom = rec.snapshot()[2][-1][1]
-            last_stamp = last_odom.header.stamp.to_sec()
-            self.assertTrue(clock.wait_until(killed_at + 3.0))
-            q = last_odom.pose.pose.orientation
-            yaw = math.atan2(2 * (q.w * q.z + q.x * q.y),
-                             1 - 2 * (q.y * q.y + q.z * q.z))
-            sim_params['initial_pose'] = [last_odom.pose.pose.position.x,
-                                          last_odom.pose.pose.position.y, yaw]
+            run['last_odom'] = rec.snapshot()[2][-1][1]
+            self.assertTrue(clock.wait_until(killed_at + outage))
+            sim_params['initial_pose'] = restart_pose(run['last_odom'])
             restarted_at = clock.time()
             sim = faultlib.start_simulator('RosAria', sim_params)
             self.assertTrue(faultlib.wait_for(
                 lambda: any(o[1].header.stamp.to_sec() > restarted_at
                             for o in rec.snapshot()[2]), 30),
                 'the restarted driver sent no odometry')
-            first_new = min(o[1].header.stamp.to_sec() for o in rec.snapshot()[2]
-                            if o[1].header.stamp.to_sec() > restarted_at)
-            self.assertTrue(clock.wait_until(first_new + 30.0, 90))
+            run['first_new'] = min(o[1].header.stamp.to_sec() for o in rec.snapshot()[2]
+                                   if o[1].header.stamp.to_sec() > restarted_at)
+            self.assertTrue(clock.wait_until(run['first_new'] + 30.0, 90))
         finally:
-            code = node.stop()
+            run['code'] = node.stop()
             sim.stop()
             clock.close()
-        commands, states, _ = rec.snapshot()
-        text = node.text()
+        run['commands'], run['states'], _ = rec.snapshot()
+        run['text'] = node.text()
+        return run
+
+    def test_driver_dies_and_comes_back(self):
+        def same_pose(odom):
+            q = odom.pose.pose.orientation
+            yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+            return [odom.pose.pose.position.x, odom.pose.pose.position.y, yaw]
+        run = self.kill_and_restart(3.0, {'on_odometry_reset': 'stop'}, same_pose)
+        max_speed, max_accel, t0 = faultlib.limits()
+        timeout = rospy.get_param('/nasmc_node/odom_timeout')
+        commands, states, text, code = run['commands'], run['states'], run['text'], run['code']
+        rms_before, max_before, n_before = run['before']
+        last_stamp = run['last_odom'].header.stamp.to_sec()
+        first_new = run['first_new']
         self.assertEqual(0, code, text[-3000:])
 
         # While the driver is gone: zero once the odometry is stale.
@@ -132,42 +141,13 @@ class DriverRestart(unittest.TestCase):
         self.assertLess(rms_after, 0.05)
 
     def test_driver_restarts_at_the_origin(self):
-        rospy.init_node('driver_restart_test')
+        run = self.kill_and_restart(2.0, {'on_odometry_reset': 'reanchor'},
+                                    lambda odom: [0.0, 0.0, 0.0])
         max_speed, max_accel, t0 = faultlib.limits()
-        clock = faultlib.ClockDriver(start=1.0, step=0.01, real_time_factor=5.0)
-        rec = faultlib.Recorder('/RosAria/cmd_vel', '/nasmc_node/state',
-                                '/RosAria/pose')
-        sim_params = {'scenario_file': SCENARIO, 'publish_clock': False}
-        sim = faultlib.start_simulator('RosAria', sim_params)
-        node = faultlib.start_controller(
-            remaps={'odom': '/RosAria/pose', 'cmd_vel': '/RosAria/cmd_vel'},
-            params={'trigger': 'odometry', 'on_odometry_reset': 'reanchor'})
-        try:
-            self.assertTrue(faultlib.wait_for(
-                lambda: any(s.trajectory_time >= 30.0 for s in rec.snapshot()[1]),
-                60), 'the node did not track for 30 s:\n' + node.text()[-3000:])
-            rms_before, _, _ = faultlib.rms_error(rec.snapshot()[1], 10, 30)
-            sim.send(signal.SIGKILL)
-            sim.wait()
-            killed_at = clock.time()
-            last = rec.snapshot()[2][-1][1].pose.pose.position
-            self.assertTrue(clock.wait_until(killed_at + 2.0))
-            sim_params['initial_pose'] = [0.0, 0.0, 0.0]
-            restarted_at = clock.time()
-            sim = faultlib.start_simulator('RosAria', sim_params)
-            self.assertTrue(faultlib.wait_for(
-                lambda: any(o[1].header.stamp.to_sec() > restarted_at
-                            for o in rec.snapshot()[2]), 30),
-                'the restarted driver sent no odometry')
-            first_new = min(o[1].header.stamp.to_sec() for o in rec.snapshot()[2]
-                            if o[1].header.stamp.to_sec() > restarted_at)
-            self.assertTrue(clock.wait_until(first_new + 30.0, 90))
-        finally:
-            code = node.stop()
-            sim.stop()
-            clock.close()
-        commands, states, _ = rec.snapshot()
-        text = node.text()
+        commands, states, text, code = run['commands'], run['states'], run['text'], run['code']
+        rms_before = run['before'][0]
+        last = run['last_odom'].pose.pose.position
+        first_new = run['first_new']
         self.assertEqual(0, code, text[-3000:])
         self.assertGreater(math.hypot(last.x, last.y), 0.5,
                            'the robot was too near the origin for a jump to show')
