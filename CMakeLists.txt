@@ -137,7 +137,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_core
     test/test_model.cpp
     test/test_kinematic.cpp
-    test/test_controller.cpp
+    test/test_controller_reference.cpp
+    test/test_controller_laws.cpp
+    test/test_controller_validation.cpp
+    test/test_controller_initial_state.cpp
+    test/test_controller_inputs.cpp
+    test/test_controller_stability.cpp
+    test/test_rbf.cpp
     test/test_controller_api.cpp
     test/test_plant_trajectory.cpp
     test/reference_eigen.cpp)

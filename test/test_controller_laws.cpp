@@ -1,0 +1,286 @@
+// test_controller_laws.cpp - single steps checked by hand arithmetic and
+// the exact properties of each law: the reference prediction, the adaptive
+// compensation's contraction, the oracle's reaching law, least squares.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "controller_test_support.hpp"
+
+namespace {
+
+using namespace nasmc_test;
+
+TEST(ControllerStep, NasmcFirstStepMatchesHandArithmetic) {
+  // Zero weights, increment form: f_hat = x, delta_hat = 0, g_hat = g_init.
+  // Control point at the origin, heading 0, at rest; the reference moves
+  // along x at 0.2 m/s: r_ref = (0, 0), (0.02, 0), (0.04, 0).
+  //   x_ref(k)   = (T0 J)^-1 (0.02, 0) = (0.2, 0)            (r~ = 0)
+  //   x_ref(k+1) = (0.02 + 0.2 tanh(0.3*0.02/0.2)) / 0.1
+  //              = (0.02 + 0.2*0.0299910032) / 0.1 = 0.259982006 m/s
+  //   e = S = (0 - 0.2, 0) = (-0.2, 0);   rho = 2*0.1 - 1 = -0.8
+  //   u1 = (-0 + 0.259982006 - (-0.8)(-0.2) - 1*(-0.2)*0.1
+  //         - 0.01*0.1*sign(-0.2)) / 0.33
+  //      = (0.259982006 - 0.16 + 0.02 + 0.001) / 0.33 = 0.366612141 m/s
+  //   u2 = 0 (S2 = 0, sign(0) = 0).
+  // The NA-SMC's first step takes no update, so with zero weights it is
+  // the sliding law on f_hat = x and g_hat = g_init.
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.f_structure = NASMC_F_INCREMENT;
+  s.weight_init_std = 0.0;
+  s.kinematic.gain[0] = s.kinematic.gain[1] = 0.3;
+  s.kinematic.saturation[0] = s.kinematic.saturation[1] = 0.2;
+  s.lambda[0] = s.lambda[1] = 2.0;
+  s.alpha[0] = s.alpha[1] = 1.0;
+  s.eta[0] = s.eta[1] = 0.01;
+  s.boundary_layer[0] = s.boundary_layer[1] = 0.0;
+  s.robust_enabled = 0;
+  s.g_min = 0.05;
+  s.g_max = 1.0;
+  s.g_init[0] = 0.33;
+  s.g_init[1] = 0.36;
+  s.max_accel[0] = s.max_accel[1] = 10.0;  // no rate clip in this step
+  nasmc_controller c = make_controller(s);
+  nasmc_input in;
+  std::memset(&in, 0, sizeof in);
+  in.pose[0] = -kA;  // base behind the control point
+  in.ref[1][0] = 0.02;
+  in.ref[2][0] = 0.04;
+  nasmc_output out;
+  nasmc_controller_step(&c, &in, &out);
+  EXPECT_NEAR(out.x_ref[0], 0.2, 1e-12);
+  EXPECT_NEAR(out.x_ref[1], 0.0, 1e-12);
+  EXPECT_NEAR(out.x_ref_next[0], 0.259982006, 1e-9);
+  EXPECT_NEAR(out.x_ref_next[1], 0.0, 1e-12);
+  EXPECT_NEAR(out.s[0], -0.2, 1e-12);
+  EXPECT_NEAR(out.u[0], 0.366612141, 1e-9);
+  EXPECT_NEAR(out.u[1], 0.0, 1e-12);
+  EXPECT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED), 0u);
+  // Not clipped: e(0) T0 = -0.02 enters the integral of (6).
+  EXPECT_NEAR(c.state.e_sum[0], -0.02, 1e-12);
+}
+
+TEST(ControllerStep, PredictedReferenceIsNextReferenceWithoutSlip) {
+  // Step 2 predicts pose k+1 with (1) and the measured x(k); on a plant
+  // without slip or noise that is the pose k+1, so x_ref_next(k) must be
+  // the x_ref(k+1) the next step computes.
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  nasmc_plant_settings ps = nominal_plant();
+  ps.initial_pose[0] = -0.3;
+  ps.initial_pose[1] = 0.2;
+  ps.initial_pose[2] = -0.5;
+  Loop loop(s, ps, pentagon());
+  double prev_next[2] = {0, 0};
+  loop.run(600, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
+    if (k > 0) {
+      EXPECT_NEAR(out.x_ref[0], prev_next[0], 1e-9) << k;
+      EXPECT_NEAR(out.x_ref[1], prev_next[1], 1e-9) << k;
+    }
+    prev_next[0] = out.x_ref_next[0];
+    prev_next[1] = out.x_ref_next[1];
+  });
+}
+
+TEST(ControllerStep, AdaptiveWithTrueThetaContractsSpeedErrorByOneMinusKT0) {
+  // Adaptive compensation with the true theta and no adaptation is an
+  // exact inverse of the Euler model: with sigma = dv_c/dt + K (v_c - v),
+  // x(k+1) = x(k) + T0 sigma, so with dv_c/dt = (v_c(k+1) - v_c(k))/T0
+  // the speed error obeys e(k+1) = (1 - K T0) e(k) while nothing clips.
+  constexpr double kK = 3.0;
+  nasmc_settings s = default_settings(NASMC_ADAPTIVE);
+  s.adaptive_theta_init = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+  for (double& g : s.adaptive_gamma) g = 0.0;
+  s.adaptive_k[0] = s.adaptive_k[1] = kK;
+  s.max_accel[0] = s.max_accel[1] = 100.0;
+  s.max_speed[0] = s.max_speed[1] = 100.0;
+  nasmc_plant_settings ps = nominal_plant();
+  ps.max_accel[0] = ps.max_accel[1] = 100.0;
+  ps.max_speed[0] = ps.max_speed[1] = 100.0;
+  ps.initial_pose[0] = -kA;
+  Loop loop(s, ps, circle());
+  double prev_e[2] = {0, 0};
+  int checked = 0;
+  loop.run(300, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
+    ASSERT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED |
+                            NASMC_STATUS_REF_LIMITED), 0u) << k;
+    if (k > 0) {
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(out.e[i], (1.0 - kK * kT0) * prev_e[i], 1e-9) << k << " " << i;
+      }
+      ++checked;
+    }
+    prev_e[0] = out.e[0];
+    prev_e[1] = out.e[1];
+  });
+  EXPECT_EQ(checked, 299);
+}
+
+TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
+  // With the true f and g, no disturbance and nothing clipped, (13) makes
+  // S(k+1) - S(k) = -alpha T0 S(k) - eta T0 sign(S(k)), eq. (11).
+  nasmc_settings s = default_settings(NASMC_ORACLE);
+  s.robust_enabled = 0;
+  s.oracle_theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+  s.max_accel[0] = s.max_accel[1] = 100.0;
+  s.max_speed[0] = s.max_speed[1] = 100.0;
+  nasmc_plant_settings ps = nominal_plant();
+  ps.max_accel[0] = ps.max_accel[1] = 100.0;
+  ps.max_speed[0] = ps.max_speed[1] = 100.0;
+  ps.initial_pose[0] = -0.4;  // start off the path: S(0) far from zero
+  ps.initial_pose[1] = 0.1;
+  Loop loop(s, ps, circle());
+  double prev_s[2] = {0, 0};
+  loop.run(200, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
+    ASSERT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED |
+                            NASMC_STATUS_REF_LIMITED), 0u) << k;
+    if (k > 0) {
+      for (int i = 0; i < 2; ++i) {
+        const double sg = (prev_s[i] > 0) - (prev_s[i] < 0);
+        const double want = prev_s[i] - s.alpha[i] * kT0 * prev_s[i] - s.eta[i] * kT0 * sg;
+        EXPECT_NEAR(out.s[i], want, 1e-9) << k << " " << i;
+      }
+    }
+    prev_s[0] = out.s[0];
+    prev_s[1] = out.s[1];
+  });
+}
+
+// One least squares step by hand: P = p0 I, weights zero, so
+//   K = p0 q / (mu + p0 |q|^2),  [W_fi, g_hat_i] = g_init e_6 + K r,
+//   P' = (p0 I - p0^2 q q^T / (mu + p0 |q|^2)) / mu.
+TEST(ControllerStep, LeastSquaresStepMatchesHandArithmetic) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = NASMC_LAW_RLS;
+  s.weight_init_std = 0.0;
+  s.gamma_delta = 0.0;
+  s.rls_forgetting = 0.9;
+  s.rls_initial_covariance = 2.0;
+  s.rls_max_trace = 1e6;
+  s.g_max = 2.0;  // room above g_init for the update
+  nasmc_controller c = make_controller(s);
+  // Step k-1 as the state remembers it.
+  const double phi[NASMC_NEURONS] = {0.5, 0.25, 0.125, 0.1, 0.05};
+  const double u_prev[2] = {0.3, -0.2};
+  const double x_pred[2] = {0.25, -0.1};
+  std::memcpy(c.state.phi_prev, phi, sizeof phi);
+  // v(k-1), the command the firmware applied; x(k-1) = 0, so the relative
+  // form's regressor v - x(k-1) is v itself
+  c.state.fw.applied[0] = u_prev[0];
+  c.state.fw.applied[1] = u_prev[1];
+  c.state.fw.quiet[0] = c.state.fw.quiet[1] = 0;
+  c.state.x_pred[0] = x_pred[0];
+  c.state.x_pred[1] = x_pred[1];
+  c.state.have_prev = 1;
+  nasmc_input in;
+  std::memset(&in, 0, sizeof in);
+  in.speed[0] = 0.27;  // r = +0.02
+  in.speed[1] = -0.13; // r = -0.03
+  nasmc_output out;
+  nasmc_controller_step(&c, &in, &out);
+  ASSERT_EQ(out.status & NASMC_STATUS_INPUT_REJECTED, 0u);
+  double qq = 0.0;
+  for (double v : phi) qq += v * v;
+  for (int i = 0; i < 2; ++i) {
+    const double r = in.speed[i] - x_pred[i];
+    const double q2 = qq + u_prev[i] * u_prev[i];
+    const double k = 2.0 / (0.9 + 2.0 * q2);
+    // the fit, then the leakage (1 - sigma)
+    for (int j = 0; j < NASMC_NEURONS; ++j)
+      EXPECT_NEAR(c.state.w_f[i][j], k * phi[j] * r * (1.0 - s.leakage), 1e-15) << i << " " << j;
+    EXPECT_NEAR(c.state.w_g[i], s.g_init[i] + k * u_prev[i] * r, 1e-15) << i;
+    for (int j = 0; j < NASMC_RLS_PARAMS; ++j) {
+      const double qj = j < NASMC_NEURONS ? phi[j] : u_prev[i];
+      for (int l = 0; l < NASMC_RLS_PARAMS; ++l) {
+        const double ql = l < NASMC_NEURONS ? phi[l] : u_prev[i];
+        const double want = ((j == l ? 2.0 : 0.0) - 4.0 * qj * ql / (0.9 + 2.0 * q2)) / 0.9;
+        EXPECT_NEAR(c.state.rls_cov[i][j][l], want, 1e-13) << i << " " << j << " " << l;
+      }
+    }
+  }
+}
+
+// The fit predicts the robot: on a figure eight (both speeds keep
+// changing) from g_hat(0) = 1.95 and near-zero weights, the one-step
+// prediction x_hat(k) made at k-1 is good to 1 mm/s after 40 s, several
+// times better than the gradient law (28)-(29) on the same run, and
+// g_hat lies within 50 % of the true T0/theta. g_hat alone is not pinned
+// down: u(k-1) is also an input of phi, and u(k) ~ u(k-1).
+double prediction_rms(nasmc_adaptation_law law, double g_hat_out[2]) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  s.adaptation_law = law;
+  if (law == NASMC_LAW_GRADIENT) s.gamma_delta = 0.1;
+  nasmc_plant_settings ps = nominal_plant();
+  nasmc_trajectory eight;
+  nasmc_trajectory_default(&eight);
+  eight.type = NASMC_TRAJ_LEMNISCATE;
+  eight.size = 1.5;
+  eight.period = 40.0;
+  eight.center[0] = eight.center[1] = 0.0;
+  ps.initial_pose[0] = -0.1414;
+  ps.initial_pose[1] = -0.1414;
+  ps.initial_pose[2] = 0.7854;
+  Loop loop(s, ps, eight);
+  double pred[2] = {0, 0}, sq = 0;
+  int n = 0;
+  loop.run(800, nullptr, [&](long k, const nasmc_input& in, const nasmc_output&) {
+    if (k >= 400) {
+      for (int i = 0; i < 2; ++i) sq += (in.speed[i] - pred[i]) * (in.speed[i] - pred[i]);
+      ++n;
+    }
+    pred[0] = loop.ctl.state.x_pred[0];
+    pred[1] = loop.ctl.state.x_pred[1];
+  });
+  g_hat_out[0] = loop.ctl.state.w_g[0];
+  g_hat_out[1] = loop.ctl.state.w_g[1];
+  return std::sqrt(sq / (2 * n));
+}
+
+TEST(ControllerStep, LeastSquaresPredictsTheRobot) {
+  double g_rls[2], g_grad[2];
+  const double rls = prediction_rms(NASMC_LAW_RLS, g_rls);
+  const double grad = prediction_rms(NASMC_LAW_GRADIENT, g_grad);
+  EXPECT_LT(rls, 1e-3);
+  EXPECT_LT(5 * rls, grad) << "least squares " << rls << ", gradient " << grad;
+  nasmc_theta theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+  const nasmc_kappa kappa = nasmc_kappa_from_theta(&theta, kT0);
+  double g[2];
+  nasmc_dynamics_g(&kappa, g);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(g_rls[i], 0.5 * g[i]) << i;
+    EXPECT_LT(g_rls[i], 1.5 * g[i]) << i;
+  }
+}
+
+// Nothing excites a robot held at rest: P must not wind up past its cap,
+// stays symmetric with a positive diagonal, and the weights stay put.
+TEST(ControllerStep, LeastSquaresCovarianceStaysCappedWithoutExcitation) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  nasmc_controller c = make_controller(s);
+  nasmc_input in;
+  std::memset(&in, 0, sizeof in);  // at rest, reference at rest at the pose
+  in.pose[0] = -kA;
+  for (int j = 0; j < 3; ++j) in.ref[j][0] = 0.0;
+  nasmc_output out;
+  double max_trace = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    nasmc_controller_step(&c, &in, &out);
+    for (int i = 0; i < 2; ++i) {
+      double trace = 0.0;
+      for (int j = 0; j < NASMC_RLS_PARAMS; ++j) {
+        ASSERT_GT(c.state.rls_cov[i][j][j], 0.0) << k;
+        trace += c.state.rls_cov[i][j][j];
+        for (int l = 0; l < NASMC_RLS_PARAMS; ++l)
+          ASSERT_EQ(c.state.rls_cov[i][j][l], c.state.rls_cov[i][l][j]) << k;
+      }
+      max_trace = std::max(max_trace, trace);
+    }
+    ASSERT_TRUE(std::isfinite(out.u[0]) && std::isfinite(out.u[1])) << k;
+  }
+  EXPECT_LE(max_trace, s.rls_max_trace * (1 + 1e-12));
+  // The cap is reached: without it the trace would be p0 6 / 0.96^20000.
+  EXPECT_GT(max_trace, 0.99 * s.rls_max_trace);
+}
+
+}  // namespace
