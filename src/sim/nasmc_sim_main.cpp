@@ -133,12 +133,14 @@ class LcmObserver : public nasmc::StepObserver {
 };
 #endif
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string scenario_path, config_path, csv_path, controller = "all";
   std::string lcm_url, lcm_channel = "NASMC_TELEMETRY";
   bool json = false, lcm = false;
+};
+
+// Fills `o` from the command line; returns -1 to go on, else the exit status.
+int parse_options(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](const char* name) -> std::string {
@@ -149,15 +151,15 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (arg == "--scenario") scenario_path = value("--scenario");
-    else if (arg == "--controller") controller = value("--controller");
-    else if (arg == "--config") config_path = value("--config");
-    else if (arg == "--csv") csv_path = value("--csv");
-    else if (arg == "--json") json = true;
+    if (arg == "--scenario") o.scenario_path = value("--scenario");
+    else if (arg == "--controller") o.controller = value("--controller");
+    else if (arg == "--config") o.config_path = value("--config");
+    else if (arg == "--csv") o.csv_path = value("--csv");
+    else if (arg == "--json") o.json = true;
     else if (arg == "--lcm") {
-      lcm = true;
-      if (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0) lcm_url = argv[++i];
-    } else if (arg == "--lcm-channel") lcm_channel = value("--lcm-channel");
+      o.lcm = true;
+      if (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0) o.lcm_url = argv[++i];
+    } else if (arg == "--lcm-channel") o.lcm_channel = value("--lcm-channel");
     else if (arg == "--help" || arg == "-h") {
       usage(std::cout);
       return 0;
@@ -167,110 +169,133 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (scenario_path.empty()) {
+  if (o.scenario_path.empty()) {
     std::cerr << "nasmc_sim: --scenario is required\n";
     usage(std::cerr);
     return 2;
   }
+  return -1;
+}
+
+// The settings a variant runs with on the scenario.
+nasmc_settings variant_settings(const Variant& v, const nasmc::Scenario& scenario,
+                                const std::string& config_path) {
+  nasmc_settings s = nasmc::settings_for_scenario(scenario, config_path, v.type);
+  if (v.plain_f) s.f_structure = NASMC_F_PLAIN;
+  if (v.gradient) {
+    s.adaptation_law = NASMC_LAW_GRADIENT;
+    s.gamma_delta = 0.1;
+    s.f_structure = NASMC_F_INCREMENT;
+    s.g_max = 2.0;
+    s.g_init[0] = s.g_init[1] = 1.0;
+  }
+  return s;
+}
+
+using Results = std::vector<std::pair<std::string, nasmc::Metrics>>;
+
+void print_json(const nasmc::Scenario& scenario, const Results& results) {
+  std::ostringstream os;
+  os << "{\"scenario\": \"" << scenario.name << "\", \"duration_s\": "
+     << json_number(scenario.duration) << ", \"sample_time_s\": "
+     << json_number(scenario.sample_time) << ", \"settle_time_s\": "
+     << json_number(scenario.settle_time) << ", \"controllers\": {";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const nasmc::Metrics& m = results[i].second;
+    os << (i ? ", " : "") << "\"" << results[i].first << "\": {"
+       << "\"rms_position_error_m\": " << json_number(m.rms_position_error_m)
+       << ", \"rms_position_error_after_settle_m\": "
+       << json_number(m.rms_position_error_after_settle_m)
+       << ", \"max_position_error_m\": " << json_number(m.max_position_error_m)
+       << ", \"max_position_error_after_settle_m\": "
+       << json_number(m.max_position_error_after_settle_m)
+       << ", \"final_position_error_m\": " << json_number(m.final_position_error_m)
+       << ", \"iae_m_s\": " << json_number(m.iae_m_s)
+       << ", \"control_total_variation\": " << json_number(m.control_total_variation)
+       << ", \"control_effort\": " << json_number(m.control_effort)
+       << ", \"rms_speed_error_after_settle\": " << json_number(m.rms_speed_error)
+       << ", \"nonfinite_outputs\": " << m.nonfinite_outputs
+       << ", \"limit_violations\": " << m.limit_violations
+       << ", \"rejected_inputs\": " << m.rejected_inputs << ", \"steps\": " << m.steps
+       << "}";
+  }
+  os << "}}";
+  std::cout << os.str() << std::endl;
+}
+
+void print_table(const nasmc::Scenario& scenario, const Results& results) {
+  std::printf("scenario %s: %.0f s at T0 = %.3f s, metrics after %.0f s\n",
+              scenario.name.c_str(), scenario.duration, scenario.sample_time,
+              scenario.settle_time);
+  std::printf("%-15s %12s %12s %12s %12s %10s %10s %8s\n", "controller",
+              "rms_all_mm", "rms_settl_mm", "max_settl_mm", "final_mm", "iae_m_s",
+              "tv_u", "nonfin");
+  for (const auto& r : results) {
+    const nasmc::Metrics& m = r.second;
+    std::printf("%-15s %12.2f %12.2f %12.2f %12.2f %10.4f %10.2f %8ld\n",
+                r.first.c_str(), 1e3 * m.rms_position_error_m,
+                1e3 * m.rms_position_error_after_settle_m,
+                1e3 * m.max_position_error_after_settle_m,
+                1e3 * m.final_position_error_m, m.iae_m_s,
+                m.control_total_variation, m.nonfinite_outputs);
+  }
+}
+
+// Runs the chosen variants on the scenario with the observers the options
+// ask for, and prints the metrics.
+void run(const Options& o, const std::vector<Variant>& chosen) {
+  const nasmc::Scenario scenario = nasmc::load_scenario(o.scenario_path);
+  FanOut observers;
+  std::unique_ptr<CsvWriter> csv;
+  if (!o.csv_path.empty()) {
+    csv.reset(new CsvWriter(o.csv_path));
+    observers.add(csv.get());
+  }
+#ifdef NASMC_HAVE_TELEMETRY
+  std::unique_ptr<LcmObserver> telemetry;
+  if (o.lcm) {
+    nasmc::TelemetryOptions options;
+    if (!o.lcm_url.empty()) options.url = o.lcm_url;
+    options.channel = o.lcm_channel;
+    telemetry.reset(new LcmObserver(options, 1000.0));
+    observers.add(telemetry.get());
+  }
+#else
+  if (o.lcm) std::cerr << "nasmc_sim: warning: built without LCM telemetry; --lcm ignored\n";
+#endif
+
+  Results results;
+  for (const Variant& v : chosen) {
+    const nasmc_settings s = variant_settings(v, scenario, o.config_path);
+    if (csv) csv->set_label(v.label);
+    results.emplace_back(v.label, nasmc::run_closed_loop(
+                                      scenario, s, observers.empty() ? nullptr : &observers));
+  }
+  if (o.json) print_json(scenario, results);
+  else print_table(scenario, results);
+#ifdef NASMC_HAVE_TELEMETRY
+  telemetry.reset();  // drains and joins
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  const int status = parse_options(argc, argv, o);
+  if (status >= 0) return status;
 
   std::vector<Variant> chosen;
   for (const Variant& v : variants())
-    if (controller == "all" || controller == v.label) chosen.push_back(v);
+    if (o.controller == "all" || o.controller == v.label) chosen.push_back(v);
   if (chosen.empty()) {
-    std::cerr << "nasmc_sim: unknown controller '" << controller << "'\n";
+    std::cerr << "nasmc_sim: unknown controller '" << o.controller << "'\n";
     usage(std::cerr);
     return 2;
   }
 
   try {
-    const nasmc::Scenario scenario = nasmc::load_scenario(scenario_path);
-    FanOut observers;
-    std::unique_ptr<CsvWriter> csv;
-    if (!csv_path.empty()) {
-      csv.reset(new CsvWriter(csv_path));
-      observers.add(csv.get());
-    }
-#ifdef NASMC_HAVE_TELEMETRY
-    std::unique_ptr<LcmObserver> telemetry;
-    if (lcm) {
-      nasmc::TelemetryOptions options;
-      if (!lcm_url.empty()) options.url = lcm_url;
-      options.channel = lcm_channel;
-      telemetry.reset(new LcmObserver(options, 1000.0));
-      observers.add(telemetry.get());
-    }
-#else
-    if (lcm) std::cerr << "nasmc_sim: warning: built without LCM telemetry; --lcm ignored\n";
-#endif
-
-    std::vector<std::pair<std::string, nasmc::Metrics>> results;
-    for (const Variant& v : chosen) {
-      nasmc_settings s = nasmc::settings_for_scenario(scenario, config_path, v.type);
-      if (v.plain_f) s.f_structure = NASMC_F_PLAIN;
-      if (v.gradient) {
-        s.adaptation_law = NASMC_LAW_GRADIENT;
-        s.gamma_delta = 0.1;
-        s.f_structure = NASMC_F_INCREMENT;
-        s.g_max = 2.0;
-        s.g_init[0] = s.g_init[1] = 1.0;
-      }
-      if (csv) csv->set_label(v.label);
-      results.emplace_back(v.label, nasmc::run_closed_loop(
-                                        scenario, s, observers.empty() ? nullptr : &observers));
-    }
-
-    if (json) {
-      std::ostringstream os;
-      os << "{\"scenario\": \"" << scenario.name << "\", \"duration_s\": "
-         << json_number(scenario.duration) << ", \"sample_time_s\": "
-         << json_number(scenario.sample_time) << ", \"settle_time_s\": "
-         << json_number(scenario.settle_time) << ", \"controllers\": {";
-      for (std::size_t i = 0; i < results.size(); ++i) {
-        const nasmc::Metrics& m = results[i].second;
-        os << (i ? ", " : "") << "\"" << results[i].first << "\": {"
-           << "\"rms_position_error_m\": " << json_number(m.rms_position_error_m)
-           << ", \"rms_position_error_after_settle_m\": "
-           << json_number(m.rms_position_error_after_settle_m)
-           << ", \"max_position_error_m\": " << json_number(m.max_position_error_m)
-           << ", \"max_position_error_after_settle_m\": "
-           << json_number(m.max_position_error_after_settle_m)
-           << ", \"final_position_error_m\": " << json_number(m.final_position_error_m)
-           << ", \"iae_m_s\": " << json_number(m.iae_m_s)
-           << ", \"control_total_variation\": " << json_number(m.control_total_variation)
-           << ", \"control_effort\": " << json_number(m.control_effort)
-           << ", \"rms_speed_error_after_settle\": " << json_number(m.rms_speed_error)
-           << ", \"nonfinite_outputs\": " << m.nonfinite_outputs
-           << ", \"limit_violations\": " << m.limit_violations
-           << ", \"rejected_inputs\": " << m.rejected_inputs << ", \"steps\": " << m.steps
-           << "}";
-      }
-      os << "}}";
-      std::cout << os.str() << std::endl;
-    } else {
-      std::printf("scenario %s: %.0f s at T0 = %.3f s, metrics after %.0f s\n",
-                  scenario.name.c_str(), scenario.duration, scenario.sample_time,
-                  scenario.settle_time);
-      std::printf("%-15s %12s %12s %12s %12s %10s %10s %8s\n", "controller",
-                  "rms_all_mm", "rms_settl_mm", "max_settl_mm", "final_mm", "iae_m_s",
-                  "tv_u", "nonfin");
-      for (const auto& r : results) {
-        const nasmc::Metrics& m = r.second;
-        std::printf("%-15s %12.2f %12.2f %12.2f %12.2f %10.4f %10.2f %8ld\n",
-                    r.first.c_str(), 1e3 * m.rms_position_error_m,
-                    1e3 * m.rms_position_error_after_settle_m,
-                    1e3 * m.max_position_error_after_settle_m,
-                    1e3 * m.final_position_error_m, m.iae_m_s,
-                    m.control_total_variation, m.nonfinite_outputs);
-      }
-    }
-#ifdef NASMC_HAVE_TELEMETRY
-    if (telemetry) {
-      telemetry.reset();  // drains and joins
-    }
-#endif
-  } catch (const nasmc::ConfigError& e) {
-    std::cerr << "nasmc_sim: error: " << e.what() << "\n";
-    return 1;
+    run(o, chosen);
   } catch (const std::exception& e) {
     std::cerr << "nasmc_sim: error: " << e.what() << "\n";
     return 1;

@@ -133,17 +133,19 @@ std::string run_json(const nasmc::SweepRun& r) {
   return os.str();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   unsigned long long seed = 1;
   int count = 300, first = 0;
   int jobs = static_cast<int>(std::thread::hardware_concurrency());
   std::string config_path, json_path, write_dir;
   bool run = true;
   std::vector<std::string> controllers, modes = {"told", "not_told"};
+};
+
+// Fills `o` from the command line; returns -1 to go on, else the exit status.
+int parse_options(int argc, char** argv, Options& o) {
   for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t)
-    controllers.push_back(nasmc_controller_type_name(static_cast<nasmc_controller_type>(t)));
+    o.controllers.push_back(nasmc_controller_type_name(static_cast<nasmc_controller_type>(t)));
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -154,16 +156,16 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (arg == "--seed") seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (arg == "--count") count = std::atoi(value().c_str());
-    else if (arg == "--first") first = std::atoi(value().c_str());
-    else if (arg == "--jobs") jobs = std::atoi(value().c_str());
-    else if (arg == "--config") config_path = value();
-    else if (arg == "--controllers") controllers = split(value());
-    else if (arg == "--modes") modes = split(value());
-    else if (arg == "--json") json_path = value();
-    else if (arg == "--write-scenarios") write_dir = value();
-    else if (arg == "--no-run") run = false;
+    if (arg == "--seed") o.seed = std::strtoull(value().c_str(), nullptr, 10);
+    else if (arg == "--count") o.count = std::atoi(value().c_str());
+    else if (arg == "--first") o.first = std::atoi(value().c_str());
+    else if (arg == "--jobs") o.jobs = std::atoi(value().c_str());
+    else if (arg == "--config") o.config_path = value();
+    else if (arg == "--controllers") o.controllers = split(value());
+    else if (arg == "--modes") o.modes = split(value());
+    else if (arg == "--json") o.json_path = value();
+    else if (arg == "--write-scenarios") o.write_dir = value();
+    else if (arg == "--no-run") o.run = false;
     else if (arg == "--help" || arg == "-h") {
       usage(std::cout);
       return 0;
@@ -173,61 +175,80 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (count < 0 || first < 0) {
+  if (o.count < 0 || o.first < 0) {
     std::cerr << "nasmc_sweep: --count and --first must be >= 0\n";
     return 2;
   }
+  return -1;
+}
+
+// The options with the controllers and modes looked up by name.
+struct Plan {
+  Options options;
   std::vector<nasmc_controller_type> types;
-  for (const auto& name : controllers) {
+  std::vector<nasmc::SweepMode> modes;
+};
+
+// Looks up the names of `plan.options`; false (and a message) on an unknown one.
+bool resolve_names(Plan& plan) {
+  for (const auto& name : plan.options.controllers) {
     const nasmc_controller_type t = nasmc_controller_type_from_name(name.c_str());
     if (t == NASMC_CONTROLLER_TYPE_COUNT) {
       std::cerr << "nasmc_sweep: unknown controller '" << name << "'\n";
-      return 2;
+      return false;
     }
-    types.push_back(t);
+    plan.types.push_back(t);
   }
-  std::vector<nasmc::SweepMode> mode_list;
-  for (const auto& name : modes) {
-    if (name == "told") mode_list.push_back(nasmc::SweepMode::kTold);
-    else if (name == "not_told") mode_list.push_back(nasmc::SweepMode::kNotTold);
+  for (const auto& name : plan.options.modes) {
+    if (name == "told") plan.modes.push_back(nasmc::SweepMode::kTold);
+    else if (name == "not_told") plan.modes.push_back(nasmc::SweepMode::kNotTold);
     else {
       std::cerr << "nasmc_sweep: unknown mode '" << name << "' (told, not_told)\n";
-      return 2;
+      return false;
     }
   }
+  return true;
+}
 
-  const auto started = std::chrono::steady_clock::now();
-  std::vector<std::string> results(count);
-  std::vector<std::string> errors;
+void write_case_scenarios(const Plan& plan, const nasmc::SweepCase& c, int index) {
+  const std::string& dir = plan.options.write_dir;
+  for (nasmc::SweepMode mode : plan.modes) {
+    const nasmc::Scenario sc = nasmc::sweep_scenario(c, mode);
+    std::ofstream out(dir + "/" + sc.name + ".yaml");
+    out << nasmc::scenario_to_yaml(
+        sc, "nasmc_sweep --seed " + std::to_string(plan.options.seed) + ", case " +
+                std::to_string(index) + ", " + nasmc::sweep_mode_name(mode) + ": " + c.summary);
+    if (!out) throw nasmc::ConfigError("cannot write " + dir + "/" + sc.name + ".yaml");
+  }
+}
+
+// One case with every controller's run in every mode.
+std::string case_json(const Plan& plan, const nasmc::SweepCase& c) {
+  std::string json = case_header_json(c, nasmc::reach_bound(c.scenario)) + ", \"runs\": {";
+  for (std::size_t m = 0; m < plan.modes.size(); ++m) {
+    const nasmc::Scenario sc = nasmc::sweep_scenario(c, plan.modes[m]);
+    json += std::string(m ? ", " : "") + quoted(nasmc::sweep_mode_name(plan.modes[m])) + ": {";
+    for (std::size_t t = 0; t < plan.types.size(); ++t)
+      json += std::string(t ? ", " : "") + quoted(nasmc_controller_type_name(plan.types[t])) +
+              ": " + run_json(nasmc::run_sweep(sc, plan.types[t], plan.options.config_path));
+    json += "}";
+  }
+  return json + "}}";
+}
+
+// Every case on `jobs` threads: the JSON of case n at n, the errors apart.
+std::vector<std::string> run_cases(const Plan& plan, std::vector<std::string>& errors) {
+  const Options& o = plan.options;
+  std::vector<std::string> results(o.count);
   std::mutex errors_mutex;
   std::atomic<int> next{0};
   auto worker = [&]() {
-    for (int n = next++; n < count; n = next++) {
-      const int index = first + n;
+    for (int n = next++; n < o.count; n = next++) {
+      const int index = o.first + n;
       try {
-        const nasmc::SweepCase c = nasmc::draw_sweep_case(seed, index);
-        if (!write_dir.empty()) {
-          for (nasmc::SweepMode mode : mode_list) {
-            const nasmc::Scenario sc = nasmc::sweep_scenario(c, mode);
-            std::ofstream out(write_dir + "/" + sc.name + ".yaml");
-            out << nasmc::scenario_to_yaml(
-                sc, "nasmc_sweep --seed " + std::to_string(seed) + ", case " +
-                        std::to_string(index) + ", " + nasmc::sweep_mode_name(mode) + ": " +
-                        c.summary);
-            if (!out) throw nasmc::ConfigError("cannot write " + write_dir + "/" + sc.name + ".yaml");
-          }
-        }
-        if (!run) continue;
-        std::string json = case_header_json(c, nasmc::reach_bound(c.scenario)) + ", \"runs\": {";
-        for (std::size_t m = 0; m < mode_list.size(); ++m) {
-          const nasmc::Scenario sc = nasmc::sweep_scenario(c, mode_list[m]);
-          json += std::string(m ? ", " : "") + quoted(nasmc::sweep_mode_name(mode_list[m])) + ": {";
-          for (std::size_t t = 0; t < types.size(); ++t)
-            json += std::string(t ? ", " : "") + quoted(nasmc_controller_type_name(types[t])) +
-                    ": " + run_json(nasmc::run_sweep(sc, types[t], config_path));
-          json += "}";
-        }
-        results[n] = json + "}}";
+        const nasmc::SweepCase c = nasmc::draw_sweep_case(o.seed, index);
+        if (!o.write_dir.empty()) write_case_scenarios(plan, c, index);
+        if (o.run) results[n] = case_json(plan, c);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(errors_mutex);
         errors.push_back("case " + std::to_string(index) + ": " + e.what());
@@ -235,41 +256,62 @@ int main(int argc, char** argv) {
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (int j = 0; j < std::max(1, o.jobs); ++j) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
-  if (!errors.empty()) {
-    for (const auto& e : errors) std::cerr << "nasmc_sweep: error: " << e << "\n";
-    return 1;
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::cerr << "nasmc_sweep: " << count << " cases x " << mode_list.size() << " modes x "
-            << types.size() << " controllers in " << num(seconds) << " s\n";
-  if (!run) return 0;
+  return results;
+}
 
+std::string sweep_json(const Plan& plan, double seconds, const std::vector<std::string>& cases) {
+  const Options& o = plan.options;
   std::ostringstream os;
-  os << "{\"seed\": " << seed << ", \"first\": " << first << ", \"count\": " << count
+  os << "{\"seed\": " << o.seed << ", \"first\": " << o.first << ", \"count\": " << o.count
      << ", \"duration_s\": " << num(nasmc::kSweepDuration)
      << ", \"settle_time_s\": " << num(nasmc::kSweepSettleTime)
      << ", \"within_m\": " << num(nasmc::kSweepWithinM)
      << ", \"limit_cycle_share\": " << num(nasmc::kSweepLimitCycleShare)
      << ", \"samples_ahead\": " << nasmc::kSweepSamplesAhead
      << ", \"wall_time_s\": " << num(seconds) << ", \"controllers\": [";
-  for (std::size_t t = 0; t < types.size(); ++t)
-    os << (t ? ", " : "") << quoted(nasmc_controller_type_name(types[t]));
+  for (std::size_t t = 0; t < plan.types.size(); ++t)
+    os << (t ? ", " : "") << quoted(nasmc_controller_type_name(plan.types[t]));
   os << "], \"modes\": [";
-  for (std::size_t m = 0; m < mode_list.size(); ++m)
-    os << (m ? ", " : "") << quoted(nasmc::sweep_mode_name(mode_list[m]));
+  for (std::size_t m = 0; m < plan.modes.size(); ++m)
+    os << (m ? ", " : "") << quoted(nasmc::sweep_mode_name(plan.modes[m]));
   os << "], \"cases\": [\n";
-  for (int n = 0; n < count; ++n) os << (n ? ",\n" : "") << results[n];
+  for (int n = 0; n < o.count; ++n) os << (n ? ",\n" : "") << cases[n];
   os << "\n]}\n";
-  if (json_path.empty()) {
-    std::cout << os.str();
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Plan plan;
+  const int status = parse_options(argc, argv, plan.options);
+  if (status >= 0) return status;
+  if (!resolve_names(plan)) return 2;
+  const Options& o = plan.options;
+
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::string> errors;
+  const std::vector<std::string> cases = run_cases(plan, errors);
+  if (!errors.empty()) {
+    for (const auto& e : errors) std::cerr << "nasmc_sweep: error: " << e << "\n";
+    return 1;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::cerr << "nasmc_sweep: " << o.count << " cases x " << plan.modes.size() << " modes x "
+            << plan.types.size() << " controllers in " << num(seconds) << " s\n";
+  if (!o.run) return 0;
+
+  const std::string json = sweep_json(plan, seconds, cases);
+  if (o.json_path.empty()) {
+    std::cout << json;
   } else {
-    std::ofstream out(json_path);
-    out << os.str();
+    std::ofstream out(o.json_path);
+    out << json;
     if (!out) {
-      std::cerr << "nasmc_sweep: cannot write '" << json_path << "'\n";
+      std::cerr << "nasmc_sweep: cannot write '" << o.json_path << "'\n";
       return 1;
     }
   }

@@ -45,39 +45,51 @@ void add_ns(struct timespec* t, long ns) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  nasmc::TelemetryOptions options;
+struct Options {
+  nasmc::TelemetryOptions telemetry;
   double rate_hz = 10.0;
   double duration_s = 60.0;
   std::string controller_name = "nasmc";
+};
+
+bool parse_options(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
     double number = 0;
     if (arg == "--url" && has_value) {
-      options.url = argv[++i];
+      o.telemetry.url = argv[++i];
     } else if (arg == "--channel" && has_value) {
-      options.channel = argv[++i];
+      o.telemetry.channel = argv[++i];
     } else if (arg == "--controller" && has_value) {
-      controller_name = argv[++i];
+      o.controller_name = argv[++i];
     } else if (arg == "--rate" && has_value && parse_double(argv[++i], &number) &&
                number > 0 && number <= 10000) {
-      rate_hz = number;
+      o.rate_hz = number;
     } else if (arg == "--duration" && has_value &&
                parse_double(argv[++i], &number) && number > 0) {
-      duration_s = number;
+      o.duration_s = number;
     } else if (arg == "--queue" && has_value &&
                parse_double(argv[++i], &number) && number >= 1) {
-      options.queue_capacity = static_cast<std::size_t>(number);
+      o.telemetry.queue_capacity = static_cast<std::size_t>(number);
     } else {
-      usage();
-      return 2;
+      return false;
     }
   }
+  return true;
+}
 
+// The controller of the named type on the default robot and path.
+struct Loop {
   nasmc_settings settings;
+  nasmc_controller controller;
+  nasmc_plant plant;
+  nasmc_trajectory trajectory;
+};
+
+// Sets `loop` up; returns -1 to go on, else the exit status.
+int init_loop(const std::string& controller_name, Loop& loop) {
+  nasmc_settings& settings = loop.settings;
   nasmc_settings_default(&settings);
   settings.type = nasmc_controller_type_from_name(controller_name.c_str());
   if (settings.type == NASMC_CONTROLLER_TYPE_COUNT) {
@@ -90,59 +102,93 @@ int main(int argc, char** argv) {
   plant_settings.t0 = settings.t0;
   plant_settings.a = settings.a;
 
-  nasmc_controller controller;
   nasmc_error_info info;
-  if (nasmc_controller_init(&controller, &settings, &info) != NASMC_OK) {
+  if (nasmc_controller_init(&loop.controller, &settings, &info) != NASMC_OK) {
     std::fprintf(stderr, "nasmc_telemetry_soak: %s\n", info.message);
     return 1;
   }
-  nasmc_plant plant;
   char message[256];
-  if (nasmc_plant_init(&plant, &plant_settings, message, sizeof message) != 0) {
+  if (nasmc_plant_init(&loop.plant, &plant_settings, message, sizeof message) != 0) {
     std::fprintf(stderr, "nasmc_telemetry_soak: %s\n", message);
     return 1;
   }
-  nasmc_trajectory trajectory;
-  nasmc_trajectory_default(&trajectory);
+  nasmc_trajectory_default(&loop.trajectory);
+  return -1;
+}
 
-  nasmc::TelemetryPublisher publisher(options);
-  if (!publisher.ok()) std::fprintf(stderr, "%s\n", publisher.error().c_str());
+double seconds_between(const struct timespec& begin, const struct timespec& end) {
+  return static_cast<double>(end.tv_sec - begin.tv_sec) +
+         1e-9 * static_cast<double>(end.tv_nsec - begin.tv_nsec);
+}
 
-  const long period_ns = std::lround(1e9 / rate_hz);
-  const long steps = std::lround(duration_s * rate_hz);
-  struct timespec next;
-  clock_gettime(CLOCK_MONOTONIC, &next);
+bool is_after(const struct timespec& a, const struct timespec& b) {
+  return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec > b.tv_nsec);
+}
+
+// One control step, published with its measured duration, which it returns.
+double step_and_publish(Loop& loop, nasmc::TelemetryPublisher& publisher) {
+  struct timespec begin;
+  clock_gettime(CLOCK_MONOTONIC, &begin);
+  nasmc_odometry odometry;
+  nasmc_plant_measure(&loop.plant, &odometry);
+  nasmc_input input;
+  nasmc_input_fill(&input, odometry.pose, odometry.speed, &loop.trajectory,
+                   nasmc_plant_time(&loop.plant), loop.settings.t0);
+  nasmc_output output;
+  nasmc_controller_step(&loop.controller, &input, &output);
+  struct timespec end;
+  clock_gettime(CLOCK_MONOTONIC, &end);
+  const double step_time = seconds_between(begin, end);
+  publisher.publish(nasmc::wall_clock_utime(), loop.controller, input, output,
+                    step_time);
+  nasmc_plant_step(&loop.plant, output.u);
+  return step_time;
+}
+
+struct PacedRun {
   double max_step_time = 0;
   long late_steps = 0;
+};
+
+// `steps` steps, each started on the next tick of the period.
+PacedRun run_paced(Loop& loop, nasmc::TelemetryPublisher& publisher, long period_ns,
+                   long steps) {
+  PacedRun run;
+  struct timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
   for (long k = 0; k < steps; ++k) {
-    struct timespec begin;
-    clock_gettime(CLOCK_MONOTONIC, &begin);
-    nasmc_odometry odometry;
-    nasmc_plant_measure(&plant, &odometry);
-    nasmc_input input;
-    nasmc_input_fill(&input, odometry.pose, odometry.speed, &trajectory,
-                     nasmc_plant_time(&plant), settings.t0);
-    nasmc_output output;
-    nasmc_controller_step(&controller, &input, &output);
-    struct timespec end;
-    clock_gettime(CLOCK_MONOTONIC, &end);
-    const double step_time = static_cast<double>(end.tv_sec - begin.tv_sec) +
-                             1e-9 * static_cast<double>(end.tv_nsec - begin.tv_nsec);
-    if (step_time > max_step_time) max_step_time = step_time;
-    publisher.publish(nasmc::wall_clock_utime(), controller, input, output,
-                      step_time);
-    nasmc_plant_step(&plant, output.u);
+    const double step_time = step_and_publish(loop, publisher);
+    if (step_time > run.max_step_time) run.max_step_time = step_time;
 
     add_ns(&next, period_ns);
     struct timespec now;
     clock_gettime(CLOCK_MONOTONIC, &now);
-    if (now.tv_sec > next.tv_sec ||
-        (now.tv_sec == next.tv_sec && now.tv_nsec > next.tv_nsec))
-      ++late_steps;
+    if (is_after(now, next)) ++run.late_steps;
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) ==
            EINTR) {
     }
   }
+  return run;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (!parse_options(argc, argv, o)) {
+    usage();
+    return 2;
+  }
+  Loop loop;
+  const int status = init_loop(o.controller_name, loop);
+  if (status >= 0) return status;
+
+  nasmc::TelemetryPublisher publisher(o.telemetry);
+  if (!publisher.ok()) std::fprintf(stderr, "%s\n", publisher.error().c_str());
+
+  const long period_ns = std::lround(1e9 / o.rate_hz);
+  const long steps = std::lround(o.duration_s * o.rate_hz);
+  const PacedRun run = run_paced(loop, publisher, period_ns, steps);
   const unsigned long long offered = static_cast<unsigned long long>(steps);
   // Let the publishing thread send what the last steps queued (1 s at most)
   // before the counters are read.
@@ -159,8 +205,8 @@ int main(int argc, char** argv) {
       "nasmc_telemetry_soak: url=%s channel=%s rate=%.1f Hz duration=%.1f s "
       "opened=%d offered=%llu queued=%llu sent=%llu dropped=%llu "
       "late_steps=%ld max_step_time=%.6f s\n",
-      options.url.c_str(), options.channel.c_str(), rate_hz, duration_s,
-      opened ? 1 : 0, offered, queued, sent, dropped, late_steps,
-      max_step_time);
+      o.telemetry.url.c_str(), o.telemetry.channel.c_str(), o.rate_hz, o.duration_s,
+      opened ? 1 : 0, offered, queued, sent, dropped, run.late_steps,
+      run.max_step_time);
   return 0;
 }
