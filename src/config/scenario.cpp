@@ -359,14 +359,8 @@ std::string scenario_to_yaml(const Scenario& sc, const std::string& description)
 
 namespace {
 
-Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where) {
-  Scenario sc;
-  nasmc_plant_settings_default(&sc.plant);
-  nasmc_trajectory_default(&sc.trajectory);
-  if (!root.IsMap()) throw ConfigError(where + ": a scenario must be a YAML mapping");
-  check_keys(root, {"description", "duration", "sample_time", "seed", "initial_pose",
-                    "trajectory", "plant", "metrics", "controller"},
-             "", where);
+// duration, sample_time, seed and initial_pose.
+void parse_run_keys(const YAML::Node& root, const std::string& where, Scenario& sc) {
   if (root["duration"]) sc.duration = number(root["duration"], "duration", where);
   require(sc.duration > 0.0 && sc.duration <= 1.0e6, where, "duration",
           "must be in (0, 1e6] s");
@@ -381,74 +375,73 @@ Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where
   }
   if (root["initial_pose"])
     numbers(root["initial_pose"], "initial_pose", where, 3, false, sc.plant.initial_pose);
-  check_trajectory_keys(root["trajectory"], where);
-  sc.trajectory = parse_trajectory(root["trajectory"], where);
+}
 
-  nasmc_plant_settings& p = sc.plant;
-  p.t0 = sc.sample_time;
-  p.seed = sc.seed;
-  if (root["plant"]) {
-    const YAML::Node& pl = root["plant"];
-    const std::string sec = "plant";
-    check_keys(pl, {"theta", "robot", "a", "max_speed", "max_accel", "delay_steps",
-                    "slip_std", "speed_noise_std", "speed_bias", "odometry_noise_std",
-                    "load_changes"},
-               sec, where);
-    if (pl["robot"]) {
-      const std::string name = yaml_word(pl["robot"], "plant.robot", where);
-      const nasmc_theta* th = theta_by_robot_name(name);
-      require(th != nullptr, where, "plant.robot",
-              "is not a known robot (got '" + name + "')");
-      p.theta = *th;
-    }
-    if (pl["theta"]) parse_theta(pl["theta"], "plant.theta", where, &p.theta);
-    if (pl["a"]) p.a = number(pl["a"], "plant.a", where);
-    if (pl["max_speed"]) numbers(pl["max_speed"], "plant.max_speed", where, 2, false, p.max_speed);
-    if (pl["max_accel"]) numbers(pl["max_accel"], "plant.max_accel", where, 2, false, p.max_accel);
-    if (pl["delay_steps"]) {
-      const double d = number(pl["delay_steps"], "plant.delay_steps", where);
-      require(d >= 0 && d <= NASMC_PLANT_MAX_DELAY && d == std::floor(d), where,
-              "plant.delay_steps", "must be a whole number in [0, 32]");
-      p.delay_steps = static_cast<int>(d);
-    }
-    if (pl["slip_std"]) p.slip_std = number(pl["slip_std"], "plant.slip_std", where);
-    if (pl["speed_noise_std"])
-      numbers(pl["speed_noise_std"], "plant.speed_noise_std", where, 2, true, p.speed_noise_std);
-    if (pl["speed_bias"]) numbers(pl["speed_bias"], "plant.speed_bias", where, 2, true, p.speed_bias);
-    if (pl["odometry_noise_std"]) {
-      const std::vector<double> v =
-          yaml_numbers(pl["odometry_noise_std"], "plant.odometry_noise_std", where);
-      require(v.size() == 1 || v.size() == 3, where, "plant.odometry_noise_std",
-              "must be one number (position, m) or [position m, heading rad, speed]");
-      p.odometry_noise_std[0] = v[0];
-      if (v.size() == 3) {
-        p.odometry_noise_std[1] = v[1];
-        p.odometry_noise_std[2] = v[2];
-      }
-    }
-    if (pl["load_changes"]) {
-      const YAML::Node& lcs = pl["load_changes"];
-      require(lcs.IsSequence(), where, "plant.load_changes",
-              "must be a list of {time, theta_scale}");
-      require(lcs.size() <= NASMC_PLANT_MAX_LOAD_CHANGES, where, "plant.load_changes",
-              "holds at most 16 entries");
-      p.load_change_count = static_cast<int>(lcs.size());
-      for (std::size_t i = 0; i < lcs.size(); ++i) {
-        const std::string key = "plant.load_changes[" + std::to_string(i) + "]";
-        check_keys(lcs[i], {"time", "theta_scale"}, key, where);
-        require(lcs[i]["time"] && lcs[i]["theta_scale"], where, key,
-                "needs both time and theta_scale");
-        p.load_changes[i].time = number(lcs[i]["time"], key + ".time", where);
-        numbers(lcs[i]["theta_scale"], key + ".theta_scale", where, 6, false,
-                p.load_changes[i].theta_scale);
-      }
-    }
+void parse_odometry_noise(const YAML::Node& node, const std::string& where,
+                          nasmc_plant_settings& p) {
+  const std::vector<double> v = yaml_numbers(node, "plant.odometry_noise_std", where);
+  require(v.size() == 1 || v.size() == 3, where, "plant.odometry_noise_std",
+          "must be one number (position, m) or [position m, heading rad, speed]");
+  p.odometry_noise_std[0] = v[0];
+  if (v.size() == 3) {
+    p.odometry_noise_std[1] = v[1];
+    p.odometry_noise_std[2] = v[2];
   }
-  char message[160];
-  nasmc_plant scratch;  // plant init is the one validator of plant settings
-  if (nasmc_plant_init(&scratch, &p, message, sizeof(message)) != 0)
-    throw ConfigError(where + ": " + message);
+}
 
+void parse_load_changes(const YAML::Node& lcs, const std::string& where,
+                        nasmc_plant_settings& p) {
+  require(lcs.IsSequence(), where, "plant.load_changes",
+          "must be a list of {time, theta_scale}");
+  require(lcs.size() <= NASMC_PLANT_MAX_LOAD_CHANGES, where, "plant.load_changes",
+          "holds at most 16 entries");
+  p.load_change_count = static_cast<int>(lcs.size());
+  for (std::size_t i = 0; i < lcs.size(); ++i) {
+    const std::string key = "plant.load_changes[" + std::to_string(i) + "]";
+    check_keys(lcs[i], {"time", "theta_scale"}, key, where);
+    require(lcs[i]["time"] && lcs[i]["theta_scale"], where, key,
+            "needs both time and theta_scale");
+    p.load_changes[i].time = number(lcs[i]["time"], key + ".time", where);
+    numbers(lcs[i]["theta_scale"], key + ".theta_scale", where, 6, false,
+            p.load_changes[i].theta_scale);
+  }
+}
+
+// The plant: section; nasmc_plant_init checks the result as a whole.
+void parse_plant(const YAML::Node& pl, const std::string& where, nasmc_plant_settings& p) {
+  const std::string sec = "plant";
+  check_keys(pl, {"theta", "robot", "a", "max_speed", "max_accel", "delay_steps",
+                  "slip_std", "speed_noise_std", "speed_bias", "odometry_noise_std",
+                  "load_changes"},
+             sec, where);
+  if (pl["robot"]) {
+    const std::string name = yaml_word(pl["robot"], "plant.robot", where);
+    const nasmc_theta* th = theta_by_robot_name(name);
+    require(th != nullptr, where, "plant.robot",
+            "is not a known robot (got '" + name + "')");
+    p.theta = *th;
+  }
+  if (pl["theta"]) parse_theta(pl["theta"], "plant.theta", where, &p.theta);
+  if (pl["a"]) p.a = number(pl["a"], "plant.a", where);
+  if (pl["max_speed"]) numbers(pl["max_speed"], "plant.max_speed", where, 2, false, p.max_speed);
+  if (pl["max_accel"]) numbers(pl["max_accel"], "plant.max_accel", where, 2, false, p.max_accel);
+  if (pl["delay_steps"]) {
+    const double d = number(pl["delay_steps"], "plant.delay_steps", where);
+    require(d >= 0 && d <= NASMC_PLANT_MAX_DELAY && d == std::floor(d), where,
+            "plant.delay_steps", "must be a whole number in [0, 32]");
+    p.delay_steps = static_cast<int>(d);
+  }
+  if (pl["slip_std"]) p.slip_std = number(pl["slip_std"], "plant.slip_std", where);
+  if (pl["speed_noise_std"])
+    numbers(pl["speed_noise_std"], "plant.speed_noise_std", where, 2, true, p.speed_noise_std);
+  if (pl["speed_bias"]) numbers(pl["speed_bias"], "plant.speed_bias", where, 2, true, p.speed_bias);
+  if (pl["odometry_noise_std"]) parse_odometry_noise(pl["odometry_noise_std"], where, p);
+  if (pl["load_changes"]) parse_load_changes(pl["load_changes"], where, p);
+}
+
+// metrics: and controller:, then the path's speed against both robots' limits.
+void parse_metrics_and_controller(const YAML::Node& root, const std::string& where,
+                                  Scenario& sc) {
   if (root["metrics"]) {
     check_keys(root["metrics"], {"settle_time"}, "metrics", where);
     if (root["metrics"]["settle_time"])
@@ -470,11 +463,35 @@ Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where
   }
   // A path faster than the robot or the controller may go measures the
   // clamp, not the controller: refuse it.
-  std::string problem = trajectory_speed_problem(sc.trajectory, p.max_speed);
+  std::string problem = trajectory_speed_problem(sc.trajectory, sc.plant.max_speed);
   if (!problem.empty()) throw ConfigError(where + ": " + problem + " (plant.max_speed)");
   problem = trajectory_speed_problem(sc.trajectory, probe.max_speed);
   if (!problem.empty())
     throw ConfigError(where + ": " + problem + " (controller limits.max_speed)");
+}
+
+Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where) {
+  Scenario sc;
+  nasmc_plant_settings_default(&sc.plant);
+  nasmc_trajectory_default(&sc.trajectory);
+  if (!root.IsMap()) throw ConfigError(where + ": a scenario must be a YAML mapping");
+  check_keys(root, {"description", "duration", "sample_time", "seed", "initial_pose",
+                    "trajectory", "plant", "metrics", "controller"},
+             "", where);
+  parse_run_keys(root, where, sc);
+  check_trajectory_keys(root["trajectory"], where);
+  sc.trajectory = parse_trajectory(root["trajectory"], where);
+
+  nasmc_plant_settings& p = sc.plant;
+  p.t0 = sc.sample_time;
+  p.seed = sc.seed;
+  if (root["plant"]) parse_plant(root["plant"], where, p);
+  char message[160];
+  nasmc_plant scratch;  // plant init is the one validator of plant settings
+  if (nasmc_plant_init(&scratch, &p, message, sizeof(message)) != 0)
+    throw ConfigError(where + ": " + message);
+
+  parse_metrics_and_controller(root, where, sc);
   return sc;
 }
 

@@ -55,20 +55,10 @@ static void default_rbf_star(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS
     }
 }
 
-void nasmc_settings_default(nasmc_settings *s)
+/* Sample time, control point, kinematic loop, limits, delay, governor. */
+static void default_loop(nasmc_settings *s)
 {
-    const nasmc_theta *nominal = nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
-    /* u(k-1) enters phi on a scale 30 times its range: it stays an input
-     * of (14), but phi hardly moves with it, so that the fit gives the
-     * response to the command to g_hat (see config/nasmc.yaml). */
-    static const double kSpeedScale[NASMC_RBF_INPUTS] = {
-        0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 22.5, 52.35};
-    static const double kSurfaceScale[NASMC_RBF_INPUTS] = {
-        0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745};
     int i;
-
-    memset(s, 0, sizeof(*s));
-    s->type = NASMC_NASMC;
     s->t0 = 0.1;
     s->a = 0.2;
     for (i = 0; i < 2; ++i) {
@@ -93,7 +83,12 @@ void nasmc_settings_default(nasmc_settings *s)
     s->governor_min_rate = GOVERNOR_MIN_RATE;
     s->governor_max_rate = GOVERNOR_MAX_RATE;
     s->governor_max_lag = GOVERNOR_MAX_LAG;
+}
 
+/* The sliding surface, the reaching law and the robust term. */
+static void default_sliding(nasmc_settings *s)
+{
+    int i;
     for (i = 0; i < 2; ++i) {
         s->lambda[i] = 1.66;
         s->alpha[i] = 2.0;
@@ -104,7 +99,18 @@ void nasmc_settings_default(nasmc_settings *s)
     s->robust_enabled = 1;
     s->robust_alpha0 = 0.001;
     s->robust_gain = ROBUST_GAIN;
+}
 
+/* The learned model: its structure, the RBF layers, the laws, projection. */
+static void default_adaptation(nasmc_settings *s)
+{
+    /* u(k-1) enters phi on a scale 30 times its range: it stays an input
+     * of (14), but phi hardly moves with it, so that the fit gives the
+     * response to the command to g_hat (see config/nasmc.yaml). */
+    static const double kSpeedScale[NASMC_RBF_INPUTS] = {
+        0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 22.5, 52.35};
+    static const double kSurfaceScale[NASMC_RBF_INPUTS] = {
+        0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745};
     s->f_structure = NASMC_F_RELATIVE;
     s->adaptation_signal = NASMC_ADAPT_SURFACE;
     s->adaptation_law = NASMC_LAW_RLS;
@@ -125,7 +131,14 @@ void nasmc_settings_default(nasmc_settings *s)
     s->leakage = LEAKAGE;
     s->weight_init_std = 0.01;
     s->seed = 1;
+}
 
+/* The peers, all from the nominal robot: PID tuned by IMC, SMC's model,
+ * the oracle's and adaptive compensation's start. */
+static void default_peers(nasmc_settings *s)
+{
+    const nasmc_theta *nominal = nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+    int i;
     nasmc_pid_tune_imc(nominal->theta[0], nominal->theta[3], 0.3,
                        &s->pid_kp[0], &s->pid_ki[0]);
     nasmc_pid_tune_imc(nominal->theta[1], nominal->theta[5], 0.3,
@@ -140,6 +153,16 @@ void nasmc_settings_default(nasmc_settings *s)
         s->adaptive_gamma[i] = 2.0;
         s->adaptive_leak[i] = 0.001;
     }
+}
+
+void nasmc_settings_default(nasmc_settings *s)
+{
+    memset(s, 0, sizeof(*s));
+    s->type = NASMC_NASMC;
+    default_loop(s);
+    default_sliding(s);
+    default_adaptation(s);
+    default_peers(s);
 }
 
 void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp,

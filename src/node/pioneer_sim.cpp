@@ -31,6 +31,14 @@ PioneerSim::PioneerSim(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh) {}
 
 void PioneerSim::init() {
+  const nasmc_plant_settings s = init_plant();
+  read_node_parameters();
+  log_settings(s);
+  advertise();
+  start_reconfigure_server();
+}
+
+nasmc_plant_settings PioneerSim::init_plant() {
   nasmc_plant_settings s;
   nasmc_plant_settings_default(&s);
   std::string scenario;
@@ -75,7 +83,10 @@ void PioneerSim::init() {
     flash_.decel[i] = max_decel[i];
   }
   firmware_ = flash_;
+  return s;
+}
 
+void PioneerSim::read_node_parameters() {
   pnh_.param("cmd_timeout", cmd_timeout_, 0.6);
   read_vector(pnh_, "command_quantum", command_quantum_, 2);
   for (int i = 0; i < 2; ++i)
@@ -100,7 +111,9 @@ void PioneerSim::init() {
     throw std::invalid_argument(
         "~real_time_factor, ~clock_steps_per_sample, ~cmd_timeout, "
         "~wheel_radius and ~track_width must be > 0");
+}
 
+void PioneerSim::log_settings(const nasmc_plant_settings& s) const {
   ROS_INFO("pioneer_sim: T0 %.3f s, theta [%g %g %g %g %g %g], bias [%g %g], "
            "cmd timeout %.2f s, commands in steps of %g m/s and %g rad/s, %s",
            s.t0, s.theta.theta[0], s.theta.theta[1], s.theta.theta[2],
@@ -111,7 +124,9 @@ void PioneerSim::init() {
            "%g rad/s^2, rot decel %g rad/s^2; speed limits %g m/s, %g rad/s",
            flash_.accel[0], flash_.decel[0], flash_.accel[1], flash_.decel[1],
            s.max_speed[0], s.max_speed[1]);
+}
 
+void PioneerSim::advertise() {
   pose_pub_ = pnh_.advertise<nav_msgs::Odometry>("pose", 20);
   if (publish_joints_)
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 20);
@@ -121,7 +136,6 @@ void PioneerSim::init() {
   disable_srv_ = pnh_.advertiseService("disable_motors", &PioneerSim::on_disable, this);
   if (publish_clock_)
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-  start_reconfigure_server();
 }
 
 void PioneerSim::start_reconfigure_server() {

@@ -46,6 +46,14 @@ class PioneerSim {
   void run();
 
  private:
+  // The plant from ~scenario_file, ~robot and the plant parameters, and the
+  // firmware's own rates; returns the plant's settings.
+  nasmc_plant_settings init_plant();
+  // Watchdog, clock, frames and wheels.
+  void read_node_parameters();
+  void log_settings(const nasmc_plant_settings& s) const;
+  // Topics and the motor services.
+  void advertise();
   void on_cmd_vel(const geometry_msgs::Twist::ConstPtr& msg);
   bool on_enable(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool on_disable(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
