@@ -24,8 +24,8 @@ using Clock = std::chrono::steady_clock;
 // Inputs recorded from a closed loop on the disturbed pentagon, so the
 // timed steps see realistic values (corners, saturation, noise).
 std::vector<nasmc_input> record_inputs(std::size_t count) {
-  nasmc::Scenario sc = nasmc::load_scenario(nasmc::default_config_dir() +
-                                            "/scenarios/pentagon_disturbed.yaml");
+  nasmc::Scenario sc =
+      nasmc::load_scenario(nasmc::default_config_dir() + "/scenarios/pentagon_disturbed.yaml");
   sc.duration = count * sc.sample_time;
   const nasmc_settings s = nasmc::settings_for_scenario(sc, "", NASMC_NASMC);
   struct Rec : nasmc::StepObserver {
@@ -44,8 +44,8 @@ Stats summarize(std::vector<double>& ns) {
   std::sort(ns.begin(), ns.end());
   double sum = 0;
   for (double v : ns) sum += v;
-  return {ns[ns.size() / 2], ns[static_cast<std::size_t>(0.99 * (ns.size() - 1))],
-          ns.back(), sum / ns.size()};
+  return {ns[ns.size() / 2], ns[static_cast<std::size_t>(0.99 * (ns.size() - 1))], ns.back(),
+          sum / ns.size()};
 }
 
 // Median cost of reading the clock twice, subtracted from every sample.
@@ -62,14 +62,15 @@ double timer_overhead_ns() {
 
 // Times `steps` calls of step(input), appending the samples to ns.
 template <typename Step>
-void time_steps(const std::vector<nasmc_input>& inputs, std::size_t first,
-                std::size_t steps, double overhead, Step step, std::vector<double>* ns) {
+void time_steps(const std::vector<nasmc_input>& inputs, std::size_t first, std::size_t steps,
+                double overhead, Step step, std::vector<double>* ns) {
   for (std::size_t k = first; k < first + steps; ++k) {
     const nasmc_input& in = inputs[k % inputs.size()];
     const auto a = Clock::now();
     step(in);
     const auto b = Clock::now();
-    ns->push_back(std::max(0.0, std::chrono::duration<double, std::nano>(b - a).count() - overhead));
+    ns->push_back(
+        std::max(0.0, std::chrono::duration<double, std::nano>(b - a).count() - overhead));
   }
 }
 
@@ -96,8 +97,9 @@ int main(int argc, char** argv) {
         std::printf("%s\n", nasmc_controller_type_name(static_cast<nasmc_controller_type>(t)));
       return 0;
     } else {
-      std::fprintf(stderr, "usage: step_cost [--steps N] [--json FILE] [--callgrind CONTROLLER] "
-                           "[--list]\n");
+      std::fprintf(stderr,
+                   "usage: step_cost [--steps N] [--json FILE] [--callgrind CONTROLLER] "
+                   "[--list]\n");
       return 2;
     }
   }
@@ -126,8 +128,8 @@ int main(int argc, char** argv) {
 
   const double overhead = timer_overhead_ns();
   std::printf("timer overhead %.1f ns (subtracted)\n", overhead);
-  std::printf("%-12s %10s %10s %10s %10s %12s\n", "controller", "median_ns", "p99_ns",
-              "max_ns", "mean_ns", "p99/median");
+  std::printf("%-12s %10s %10s %10s %10s %12s\n", "controller", "median_ns", "p99_ns", "max_ns",
+              "mean_ns", "p99/median");
   std::string json = "{\"steps\": " + std::to_string(steps) +
                      ", \"timer_overhead_ns\": " + std::to_string(overhead) +
                      ", \"controllers\": {";
@@ -151,13 +153,17 @@ int main(int argc, char** argv) {
   for (std::size_t r = 0; r < kRounds; ++r) {
     const std::size_t n = steps / kRounds, first = r * n;
     for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t)
-      time_steps(inputs, first, n, overhead, [&](const nasmc_input& in) {
-        nasmc_controller_step(&ctl[t], &in, &out);
-        g_sink = out.u[0];
-      }, &samples[t]);
-    time_steps(inputs, r * (eigen_steps / kRounds), eigen_steps / kRounds, overhead,
-               [&](const nasmc_input& in) { g_sink = ref.step(in).u[0]; },
-               &samples[NASMC_CONTROLLER_TYPE_COUNT]);
+      time_steps(
+          inputs, first, n, overhead,
+          [&](const nasmc_input& in) {
+            nasmc_controller_step(&ctl[t], &in, &out);
+            g_sink = out.u[0];
+          },
+          &samples[t]);
+    time_steps(
+        inputs, r * (eigen_steps / kRounds), eigen_steps / kRounds, overhead,
+        [&](const nasmc_input& in) { g_sink = ref.step(in).u[0]; },
+        &samples[NASMC_CONTROLLER_TYPE_COUNT]);
   }
   Stats nasmc_stats{};
   for (int t = 0; t < NASMC_CONTROLLER_TYPE_COUNT; ++t) {

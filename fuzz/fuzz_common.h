@@ -26,7 +26,10 @@ typedef struct {
     size_t pos;
 } fz_reader;
 
-static inline int fz_more(const fz_reader *r) { return r->pos < r->size; }
+static inline int fz_more(const fz_reader *r)
+{
+    return r->pos < r->size;
+}
 
 /* Past the end every read is 0, so short inputs stay meaningful. */
 static inline uint8_t fz_u8(fz_reader *r)
@@ -67,22 +70,20 @@ static inline double fz_double(fz_reader *r)
         /* a signed 16-bit value times a decade picked by the tag */
         const unsigned lo = fz_u8(r);
         const int16_t v = (int16_t)(lo | ((unsigned)fz_u8(r) << 8));
-        static const double kDecade[8] = {1e-6, 1e-4, 1e-3, 1e-2,
-                                          1e-1, 1.0,  1e2,  1e6};
+        static const double kDecade[8] = {1e-6, 1e-4, 1e-3, 1e-2, 1e-1, 1.0, 1e2, 1e6};
         return (double)v * 1e-3 * kDecade[(tag >> 4) & 7u];
     }
     }
 }
 
-#define FZ_CHECK(cond, ...)                                              \
-    do {                                                                 \
-        if (!(cond)) {                                                   \
-            fprintf(stderr, "fuzz check failed: %s (%s:%d): ", #cond,    \
-                    __FILE__, __LINE__);                                 \
-            fprintf(stderr, __VA_ARGS__);                                \
-            fputc('\n', stderr);                                         \
-            __builtin_trap();                                            \
-        }                                                                \
+#define FZ_CHECK(cond, ...)                                                                        \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            fprintf(stderr, "fuzz check failed: %s (%s:%d): ", #cond, __FILE__, __LINE__);         \
+            fprintf(stderr, __VA_ARGS__);                                                          \
+            fputc('\n', stderr);                                                                   \
+            __builtin_trap();                                                                      \
+        }                                                                                          \
     } while (0)
 
 static inline int fz_all_finite(const double *v, int n)
@@ -107,8 +108,7 @@ static inline int fz_all_within(const double *v, int n, double bound)
 static inline int fz_input_acceptable(const nasmc_settings *s, const nasmc_input *in)
 {
     return fz_all_finite(in->pose, 3) && fz_all_finite(in->speed, 2) &&
-           fz_all_finite(&in->ref[0][0], 6) &&
-           fz_all_within(in->pose, 3, NASMC_MAX_COORDINATE) &&
+           fz_all_finite(&in->ref[0][0], 6) && fz_all_within(in->pose, 3, NASMC_MAX_COORDINATE) &&
            fz_all_within(&in->ref[0][0], 6, NASMC_MAX_COORDINATE) &&
            fabs(in->speed[0]) <= NASMC_SPEED_PLAUSIBILITY * s->max_speed[0] &&
            fabs(in->speed[1]) <= NASMC_SPEED_PLAUSIBILITY * s->max_speed[1];
@@ -132,13 +132,12 @@ static inline void fz_check_weights(const nasmc_controller *c)
     for (i = 0; i < 2; ++i) {
         const double nf = fz_norm(st->w_f[i], NASMC_NEURONS);
         const double nd = fz_norm(st->w_delta[i], NASMC_NEURONS);
-        FZ_CHECK(isfinite(nf) && nf <= s->bound_f * (1.0 + 1e-9),
-                 "||w_f[%d]|| = %g, bound_f %g", i, nf, s->bound_f);
+        FZ_CHECK(isfinite(nf) && nf <= s->bound_f * (1.0 + 1e-9), "||w_f[%d]|| = %g, bound_f %g", i,
+                 nf, s->bound_f);
         FZ_CHECK(isfinite(nd) && nd <= s->bound_delta * (1.0 + 1e-9),
                  "||w_delta[%d]|| = %g, bound_delta %g", i, nd, s->bound_delta);
         FZ_CHECK(st->w_g[i] >= s->g_min && st->w_g[i] <= s->g_max,
-                 "g_hat[%d] = %g outside [%g, %g]", i, st->w_g[i], s->g_min,
-                 s->g_max);
+                 "g_hat[%d] = %g outside [%g, %g]", i, st->w_g[i], s->g_min, s->g_max);
         {
             /* the least squares covariance: finite, symmetric, positive
              * diagonal, trace under its cap */
@@ -152,8 +151,8 @@ static inline void fz_check_weights(const nasmc_controller *c)
                     FZ_CHECK(st->rls_cov[i][j][l] == st->rls_cov[i][l][j],
                              "P[%d] not symmetric at (%d, %d)", i, j, l);
             }
-            FZ_CHECK(trace <= s->rls_max_trace * (1.0 + 1e-9), "trace(P[%d]) = %g > %g",
-                     i, trace, s->rls_max_trace);
+            FZ_CHECK(trace <= s->rls_max_trace * (1.0 + 1e-9), "trace(P[%d]) = %g > %g", i, trace,
+                     s->rls_max_trace);
         }
     }
 }
@@ -217,8 +216,7 @@ static inline int fz_known_bad_settings(const nasmc_controller *c)
                 fz_norm(c->state.w_delta[i], NASMC_NEURONS) > s->bound_delta)
                 return 1;
         return 0;
-    default:
-        return 0;
+    default: return 0;
     }
 }
 
@@ -229,8 +227,8 @@ typedef struct {
 } fz_monitor;
 
 /* One step through the core with every check of the step's contract. */
-static inline void fz_step_checked(nasmc_controller *c, fz_monitor *m,
-                                   const nasmc_input *in, nasmc_output *out)
+static inline void fz_step_checked(nasmc_controller *c, fz_monitor *m, const nasmc_input *in,
+                                   nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     const int finite_in = fz_input_acceptable(s, in);
@@ -244,27 +242,24 @@ static inline void fz_step_checked(nasmc_controller *c, fz_monitor *m,
                 "step %llu: pose (%g, %g, %g) speed (%g, %g) ref (%g, %g) (%g, %g) "
                 "(%g, %g) freeze %d -> u (%g, %g) S (%g, %g) e_sum (%g, %g) "
                 "g_hat (%g, %g) theta_hat[0] %g status 0x%x\n",
-                (unsigned long long)m->steps, in->pose[0], in->pose[1], in->pose[2],
-                in->speed[0], in->speed[1], in->ref[0][0], in->ref[0][1],
-                in->ref[1][0], in->ref[1][1], in->ref[2][0], in->ref[2][1],
-                in->freeze_adaptation, out->u[0], out->u[1], out->s[0], out->s[1],
-                c->state.e_sum[0], c->state.e_sum[1], c->state.w_g[0],
+                (unsigned long long)m->steps, in->pose[0], in->pose[1], in->pose[2], in->speed[0],
+                in->speed[1], in->ref[0][0], in->ref[0][1], in->ref[1][0], in->ref[1][1],
+                in->ref[2][0], in->ref[2][1], in->freeze_adaptation, out->u[0], out->u[1],
+                out->s[0], out->s[1], c->state.e_sum[0], c->state.e_sum[1], c->state.w_g[0],
                 c->state.w_g[1], c->state.theta_hat[0], out->status);
-    FZ_CHECK(rejected == !finite_in,
-             "step %llu: input acceptable %d but status 0x%x",
+    FZ_CHECK(rejected == !finite_in, "step %llu: input acceptable %d but status 0x%x",
              (unsigned long long)m->steps, finite_in, out->status);
     for (i = 0; i < 2; ++i) {
         const double step = s->max_accel[i] * s->t0;
-        FZ_CHECK(isfinite(out->u[i]), "step %llu: u[%d] = %g",
-                 (unsigned long long)m->steps, i, out->u[i]);
+        FZ_CHECK(isfinite(out->u[i]), "step %llu: u[%d] = %g", (unsigned long long)m->steps, i,
+                 out->u[i]);
         FZ_CHECK(fabs(out->u[i]) <= s->max_speed[i], "step %llu: u[%d] = %g, max_speed %g",
                  (unsigned long long)m->steps, i, out->u[i], s->max_speed[i]);
         if (finite_in) {
             /* A rejected step commands 0 and the next resumes from it. */
             FZ_CHECK(fabs(out->u[i] - m->u_last[i]) <= step * (1.0 + 1e-12) + 1e-300,
                      "step %llu: |u[%d] - u_prev| = %g > max_accel*T0 = %g",
-                     (unsigned long long)m->steps, i,
-                     fabs(out->u[i] - m->u_last[i]), step);
+                     (unsigned long long)m->steps, i, fabs(out->u[i] - m->u_last[i]), step);
         } else {
             FZ_CHECK(out->u[i] == 0.0, "step %llu: rejected input but u[%d] = %g",
                      (unsigned long long)m->steps, i, out->u[i]);
@@ -284,8 +279,8 @@ typedef struct {
 
 static inline void fz_robot_step(fz_robot *r, const double u[2], double t0)
 {
-    static const double kTau[2] = {0.3, 0.28};  /* th1, th2 of a Pioneer 2 [s] */
-    static const double kMax[2] = {2.0, 6.0};   /* beyond any Pioneer */
+    static const double kTau[2] = {0.3, 0.28}; /* th1, th2 of a Pioneer 2 [s] */
+    static const double kMax[2] = {2.0, 6.0};  /* beyond any Pioneer */
     int i;
     r->pose[0] += t0 * r->speed[0] * cos(r->pose[2]);
     r->pose[1] += t0 * r->speed[0] * sin(r->pose[2]);
@@ -323,8 +318,8 @@ static inline void fz_check_recovery(nasmc_controller *c, fz_monitor *m)
         fz_robot_step(&robot, out.u, t0);
     }
     FZ_CHECK(fz_all_finite(out.s, 2) && fz_all_finite(c->state.e_sum, 2),
-             "state not finite after recovery: S = (%g, %g), e_sum = (%g, %g)",
-             out.s[0], out.s[1], c->state.e_sum[0], c->state.e_sum[1]);
+             "state not finite after recovery: S = (%g, %g), e_sum = (%g, %g)", out.s[0], out.s[1],
+             c->state.e_sum[0], c->state.e_sum[1]);
     FZ_CHECK(fz_all_finite(out.f_hat, 2) && fz_all_finite(out.delta_hat, 2) &&
                  fz_all_finite(c->state.theta_hat, 6),
              "estimates not finite after recovery: f_hat = (%g, %g), "

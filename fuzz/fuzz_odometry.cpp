@@ -89,19 +89,17 @@ void read_quaternion(fz_reader* r, geometry_msgs::Quaternion* q) {
 // skipped when asked: after a sample the converter did not accept the
 // node has not stepped, and after a rejected input the core sent an
 // unlimited stop.
-void check_step(const nasmc_controller* c, const nasmc_input* in,
-                const nasmc_output* out, const double u_last[2],
-                bool rate_check, uint64_t k) {
+void check_step(const nasmc_controller* c, const nasmc_input* in, const nasmc_output* out,
+                const double u_last[2], bool rate_check, uint64_t k) {
   const nasmc_settings* s = &c->settings;
   const bool acceptable = fz_input_acceptable(s, in) != 0;
   const bool rejected = (out->status & NASMC_STATUS_INPUT_REJECTED) != 0;
   FZ_CHECK(rejected == !acceptable, "step %llu: input acceptable %d, status 0x%x",
            static_cast<unsigned long long>(k), acceptable, out->status);
   for (int i = 0; i < 2; ++i) {
-    FZ_CHECK(std::isfinite(out->u[i]), "step %llu: u[%d] = %g",
-             static_cast<unsigned long long>(k), i, out->u[i]);
-    FZ_CHECK(std::fabs(out->u[i]) <= s->max_speed[i],
-             "step %llu: u[%d] = %g, max_speed %g",
+    FZ_CHECK(std::isfinite(out->u[i]), "step %llu: u[%d] = %g", static_cast<unsigned long long>(k),
+             i, out->u[i]);
+    FZ_CHECK(std::fabs(out->u[i]) <= s->max_speed[i], "step %llu: u[%d] = %g, max_speed %g",
              static_cast<unsigned long long>(k), i, out->u[i], s->max_speed[i]);
     if (rejected) {
       FZ_CHECK(out->u[i] == 0.0, "step %llu: rejected input but u[%d] = %g",
@@ -110,8 +108,7 @@ void check_step(const nasmc_controller* c, const nasmc_input* in,
       const double step = s->max_accel[i] * s->t0;
       FZ_CHECK(std::fabs(out->u[i] - u_last[i]) <= step * (1.0 + 1e-12) + 1e-300,
                "step %llu: |u[%d] - u_prev| = %g > max_accel*T0 = %g",
-               static_cast<unsigned long long>(k), i,
-               std::fabs(out->u[i] - u_last[i]), step);
+               static_cast<unsigned long long>(k), i, std::fabs(out->u[i] - u_last[i]), step);
     }
   }
   fz_check_weights(c);
@@ -138,12 +135,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     axle_offset[1] = static_cast<int8_t>(fz_u8(&r)) * 1e-3;
   }
 
-  ros::Time last_sent;     // the last header stamp sent
-  ros::Time receipt(100, 0);  // ros::Time::now() of the node: finite, >= 0
+  ros::Time last_sent;         // the last header stamp sent
+  ros::Time receipt(100, 0);   // ros::Time::now() of the node: finite, >= 0
   double previous_stamp = -1;  // stamp of the last accepted sample
   int64_t previous_ns = -1;    // the same in nanoseconds
   double u_last[2] = {0, 0};
-  bool rate_check = false;     // the first step has no previous command
+  bool rate_check = false;  // the first step has no previous command
   uint64_t steps = 0;
 
   for (int n = 0; n < 256 && fz_more(&r); ++n) {
@@ -165,85 +162,77 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     msg.twist.twist.angular.z = fz_double(&r);
 
     const bool from_header = !msg.header.stamp.isZero();
-    const double expected_stamp = from_header ? msg.header.stamp.toSec()
-                                              : receipt.toSec();
-    const int64_t stamp_ns =
-        from_header ? nanoseconds(msg.header.stamp.sec, msg.header.stamp.nsec)
-                    : nanoseconds(receipt.sec, receipt.nsec);
+    const double expected_stamp = from_header ? msg.header.stamp.toSec() : receipt.toSec();
+    const int64_t stamp_ns = from_header ? nanoseconds(msg.header.stamp.sec, msg.header.stamp.nsec)
+                                         : nanoseconds(receipt.sec, receipt.nsec);
 
     OdometrySample sample;
-    const OdometryVerdict verdict = nasmc_node::convert_odometry(
-        msg, axle_offset, receipt.toSec(), previous_stamp, &sample);
+    const OdometryVerdict verdict =
+        nasmc_node::convert_odometry(msg, axle_offset, receipt.toSec(), previous_stamp, &sample);
     if (fz_trace())
-      std::fprintf(stderr,
-                   "msg %d: stamp %u.%09u receipt %u.%09u prev %.9f pos (%g, %g) "
-                   "q (%g, %g, %g, %g) v %g w %g -> %s\n",
-                   n, msg.header.stamp.sec, msg.header.stamp.nsec, receipt.sec,
-                   receipt.nsec, previous_stamp, msg.pose.pose.position.x,
-                   msg.pose.pose.position.y, msg.pose.pose.orientation.x,
-                   msg.pose.pose.orientation.y, msg.pose.pose.orientation.z,
-                   msg.pose.pose.orientation.w, msg.twist.twist.linear.x,
-                   msg.twist.twist.angular.z, nasmc_node::verdict_name(verdict));
+      std::fprintf(
+          stderr,
+          "msg %d: stamp %u.%09u receipt %u.%09u prev %.9f pos (%g, %g) "
+          "q (%g, %g, %g, %g) v %g w %g -> %s\n",
+          n, msg.header.stamp.sec, msg.header.stamp.nsec, receipt.sec, receipt.nsec, previous_stamp,
+          msg.pose.pose.position.x, msg.pose.pose.position.y, msg.pose.pose.orientation.x,
+          msg.pose.pose.orientation.y, msg.pose.pose.orientation.z, msg.pose.pose.orientation.w,
+          msg.twist.twist.linear.x, msg.twist.twist.angular.z, nasmc_node::verdict_name(verdict));
 
     // The order the verdict claims must be the order of the stamps: the
     // seconds the converter compares, and the exact nanoseconds up to the
     // rounding of toSec() (below 2 us at any uint32 second).
     if (previous_stamp >= 0 && verdict != OdometryVerdict::kNonFinite) {
       const int64_t kRounding = 2000;
-      if (verdict == OdometryVerdict::kBackwards ||
-          verdict == OdometryVerdict::kDuplicate) {
-        FZ_CHECK(!(expected_stamp > previous_stamp) &&
-                     stamp_ns <= previous_ns + kRounding,
-                 "msg %d: verdict '%s' for stamp %.9f (%lld ns) after %.9f (%lld ns)",
-                 n, nasmc_node::verdict_name(verdict), expected_stamp,
+      if (verdict == OdometryVerdict::kBackwards || verdict == OdometryVerdict::kDuplicate) {
+        FZ_CHECK(!(expected_stamp > previous_stamp) && stamp_ns <= previous_ns + kRounding,
+                 "msg %d: verdict '%s' for stamp %.9f (%lld ns) after %.9f (%lld ns)", n,
+                 nasmc_node::verdict_name(verdict), expected_stamp,
                  static_cast<long long>(stamp_ns), previous_stamp,
                  static_cast<long long>(previous_ns));
       }
       if (verdict == OdometryVerdict::kAccepted) {
-        FZ_CHECK(expected_stamp > previous_stamp &&
-                     stamp_ns + kRounding >= previous_ns,
-                 "msg %d: accepted stamp %.9f (%lld ns), not after %.9f (%lld ns)",
-                 n, expected_stamp, static_cast<long long>(stamp_ns),
-                 previous_stamp, static_cast<long long>(previous_ns));
+        FZ_CHECK(expected_stamp > previous_stamp && stamp_ns + kRounding >= previous_ns,
+                 "msg %d: accepted stamp %.9f (%lld ns), not after %.9f (%lld ns)", n,
+                 expected_stamp, static_cast<long long>(stamp_ns), previous_stamp,
+                 static_cast<long long>(previous_ns));
       }
       if (verdict == OdometryVerdict::kDuplicate)
         FZ_CHECK(expected_stamp == previous_stamp,
-                 "msg %d: duplicate for stamp %.9f, previous %.9f", n,
-                 expected_stamp, previous_stamp);
+                 "msg %d: duplicate for stamp %.9f, previous %.9f", n, expected_stamp,
+                 previous_stamp);
     }
     if (verdict != OdometryVerdict::kAccepted) {
       rate_check = false;
       continue;
     }
 
-    FZ_CHECK(std::isfinite(sample.stamp) && sample.stamp >= 0 &&
-                 fz_all_finite(sample.pose, 3) && fz_all_finite(sample.speed, 2),
+    FZ_CHECK(std::isfinite(sample.stamp) && sample.stamp >= 0 && fz_all_finite(sample.pose, 3) &&
+                 fz_all_finite(sample.speed, 2),
              "msg %d: accepted a non-finite sample: stamp %g pose (%g, %g, %g) "
              "speed (%g, %g)",
-             n, sample.stamp, sample.pose[0], sample.pose[1], sample.pose[2],
-             sample.speed[0], sample.speed[1]);
+             n, sample.stamp, sample.pose[0], sample.pose[1], sample.pose[2], sample.speed[0],
+             sample.speed[1]);
     FZ_CHECK(sample.pose[2] >= -M_PI && sample.pose[2] <= M_PI,
              "msg %d: yaw %.17g outside [-pi, pi]", n, sample.pose[2]);
-    FZ_CHECK(sample.stamp == expected_stamp, "msg %d: stamp %.9f, expected %.9f",
-             n, sample.stamp, expected_stamp);
-    FZ_CHECK(sample.speed[0] == msg.twist.twist.linear.x &&
-                 sample.speed[1] == msg.twist.twist.angular.z,
-             "msg %d: speed (%g, %g) is not the twist's (%g, %g)", n,
-             sample.speed[0], sample.speed[1], msg.twist.twist.linear.x,
-             msg.twist.twist.angular.z);
+    FZ_CHECK(sample.stamp == expected_stamp, "msg %d: stamp %.9f, expected %.9f", n, sample.stamp,
+             expected_stamp);
+    FZ_CHECK(
+        sample.speed[0] == msg.twist.twist.linear.x && sample.speed[1] == msg.twist.twist.angular.z,
+        "msg %d: speed (%g, %g) is not the twist's (%g, %g)", n, sample.speed[0], sample.speed[1],
+        msg.twist.twist.linear.x, msg.twist.twist.angular.z);
     previous_stamp = sample.stamp;
     previous_ns = stamp_ns;
 
     nasmc_input in;
-    nasmc_input_fill(&in, sample.pose, sample.speed, &trajectory,
-                     static_cast<double>(steps) * t0, t0);
+    nasmc_input_fill(&in, sample.pose, sample.speed, &trajectory, static_cast<double>(steps) * t0,
+                     t0);
     nasmc_output out;
     nasmc_controller_step(&controller, &in, &out);
     ++steps;
     if (fz_trace())
       std::fprintf(stderr, "  step %llu: u (%g, %g) status 0x%x\n",
-                   static_cast<unsigned long long>(steps), out.u[0], out.u[1],
-                   out.status);
+                   static_cast<unsigned long long>(steps), out.u[0], out.u[1], out.status);
     check_step(&controller, &in, &out, u_last, rate_check, steps);
     rate_check = (out.status & NASMC_STATUS_INPUT_REJECTED) == 0;
     u_last[0] = out.u[0];

@@ -18,18 +18,30 @@ static void edit(nasmc_plant_settings *s, fz_reader *r)
     const uint8_t f = fz_u8(r);
     const unsigned n_lc = NASMC_PLANT_MAX_LOAD_CHANGES;
     switch (f % 26u) {
-    case 0: case 1: case 2: case 3: case 4: case 5:
-        s->theta.theta[f % 26u] = fz_double(r); return;
+    case 0:
+    case 1:
+    case 2:
+    case 3:
+    case 4:
+    case 5: s->theta.theta[f % 26u] = fz_double(r); return;
     case 6: s->t0 = fz_double(r); return;
     case 7: s->a = fz_double(r); return;
-    case 8: case 9: case 10: s->initial_pose[f % 26u - 8] = fz_double(r); return;
-    case 11: case 12: s->max_speed[f % 26u - 11] = fz_double(r); return;
-    case 13: case 14: s->max_accel[f % 26u - 13] = fz_double(r); return;
+    case 8:
+    case 9:
+    case 10: s->initial_pose[f % 26u - 8] = fz_double(r); return;
+    case 11:
+    case 12: s->max_speed[f % 26u - 11] = fz_double(r); return;
+    case 13:
+    case 14: s->max_accel[f % 26u - 13] = fz_double(r); return;
     case 15: s->delay_steps = (int8_t)fz_u8(r); return;
     case 16: s->slip_std = fz_double(r); return;
-    case 17: case 18: s->speed_noise_std[f % 26u - 17] = fz_double(r); return;
-    case 19: case 20: s->speed_bias[f % 26u - 19] = fz_double(r); return;
-    case 21: case 22: case 23: s->odometry_noise_std[f % 26u - 21] = fz_double(r); return;
+    case 17:
+    case 18: s->speed_noise_std[f % 26u - 17] = fz_double(r); return;
+    case 19:
+    case 20: s->speed_bias[f % 26u - 19] = fz_double(r); return;
+    case 21:
+    case 22:
+    case 23: s->odometry_noise_std[f % 26u - 21] = fz_double(r); return;
     case 24: s->load_change_count = (int8_t)fz_u8(r); return;
     default: {
         const uint8_t which = fz_u8(r);
@@ -76,8 +88,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (i = 0; i < 2; ++i) {
             const double step = s.max_accel[i] * s.t0;
             FZ_CHECK(isfinite(p.applied[i]) && fabs(p.applied[i]) <= s.max_speed[i],
-                     "applied[%d] = %g beyond max_speed %g", i, p.applied[i],
-                     s.max_speed[i]);
+                     "applied[%d] = %g beyond max_speed %g", i, p.applied[i], s.max_speed[i]);
             FZ_CHECK(fabs(p.applied[i] - prev[i]) <= step * (1.0 + 1e-12),
                      "applied[%d] jumped by %g > max_accel*T0 = %g", i,
                      fabs(p.applied[i] - prev[i]), step);

@@ -21,9 +21,8 @@
 namespace {
 
 [[noreturn]] void escaped(const char* where, const std::exception* e) {
-  std::fprintf(stderr, "%s let an exception other than ConfigError out: %s: %s\n",
-               where, e ? typeid(*e).name() : "(not a std::exception)",
-               e ? e->what() : "");
+  std::fprintf(stderr, "%s let an exception other than ConfigError out: %s: %s\n", where,
+               e ? typeid(*e).name() : "(not a std::exception)", e ? e->what() : "");
   __builtin_trap();
 }
 
@@ -50,8 +49,8 @@ bool only_config_error(const char* where, F f) {
 const std::string& temp_path() {
   static const std::string path = [] {
     const char* dir = std::getenv("TMPDIR");
-    return std::string(dir && *dir ? dir : "/tmp") + "/nasmc-fuzz-" +
-           std::to_string(getpid()) + ".yaml";
+    return std::string(dir && *dir ? dir : "/tmp") + "/nasmc-fuzz-" + std::to_string(getpid()) +
+           ".yaml";
   }();
   return path;
 }
@@ -110,13 +109,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     root = YAML::Load(text);
   } catch (const YAML::Exception&) {
     FZ_CHECK(!file_ok, "load_scenario accepted text that YAML::Load rejects");
-    only_config_error("load_controller_settings",
-                      [&] { nasmc::load_controller_settings(path); });
+    only_config_error("load_controller_settings", [&] { nasmc::load_controller_settings(path); });
     return 0;
   }
   nasmc::Scenario sc;
-  const bool parsed = only_config_error("parse_scenario",
-                                        [&] { sc = nasmc::parse_scenario(root, "fuzz"); });
+  const bool parsed =
+      only_config_error("parse_scenario", [&] { sc = nasmc::parse_scenario(root, "fuzz"); });
   FZ_CHECK(parsed == file_ok, "parse_scenario %d but load_scenario %d", parsed, file_ok);
 
   nasmc_settings direct;
@@ -128,8 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     nasmc_settings loaded;
     const bool loaded_ok = only_config_error(
         "load_controller_settings", [&] { loaded = nasmc::load_controller_settings(path); });
-    FZ_CHECK(valid == loaded_ok, "validate %d but load_controller_settings %d", valid,
-             loaded_ok);
+    FZ_CHECK(valid == loaded_ok, "validate %d but load_controller_settings %d", valid, loaded_ok);
   } else {
     FZ_CHECK(!only_config_error("load_controller_settings",
                                 [&] { nasmc::load_controller_settings(path); }),

@@ -17,22 +17,42 @@
 /* Every numeric field of nasmc_settings, by index. */
 static double *real_field(nasmc_settings *s, unsigned idx)
 {
-    double *const scalars[] = {
-        &s->t0, &s->a, &s->robust_alpha0, &s->gamma_f, &s->gamma_g,
-        &s->gamma_delta, &s->bound_f, &s->bound_delta, &s->g_min, &s->g_max,
-        &s->weight_init_std, &s->robust_gain, &s->rls_forgetting,
-        &s->rls_initial_covariance, &s->rls_max_trace, &s->leakage};
-    double *const pairs[] = {
-        s->kinematic.gain, s->kinematic.saturation, s->max_speed, s->max_accel,
-        s->lambda, s->alpha, s->eta, s->boundary_layer, s->robust_max, s->g_init,
-        s->pid_kp, s->pid_ki, s->pid_kd, s->adaptive_k};
-    double *const sixes[] = {s->oracle_theta.theta, s->adaptive_theta_init.theta,
-                             s->adaptive_gamma, s->adaptive_leak};
+    double *const scalars[] = {&s->t0,
+                               &s->a,
+                               &s->robust_alpha0,
+                               &s->gamma_f,
+                               &s->gamma_g,
+                               &s->gamma_delta,
+                               &s->bound_f,
+                               &s->bound_delta,
+                               &s->g_min,
+                               &s->g_max,
+                               &s->weight_init_std,
+                               &s->robust_gain,
+                               &s->rls_forgetting,
+                               &s->rls_initial_covariance,
+                               &s->rls_max_trace,
+                               &s->leakage};
+    double *const pairs[] = {s->kinematic.gain,
+                             s->kinematic.saturation,
+                             s->max_speed,
+                             s->max_accel,
+                             s->lambda,
+                             s->alpha,
+                             s->eta,
+                             s->boundary_layer,
+                             s->robust_max,
+                             s->g_init,
+                             s->pid_kp,
+                             s->pid_ki,
+                             s->pid_kd,
+                             s->adaptive_k};
+    double *const sixes[] = {s->oracle_theta.theta, s->adaptive_theta_init.theta, s->adaptive_gamma,
+                             s->adaptive_leak};
     const unsigned n_scalar = sizeof(scalars) / sizeof(scalars[0]);
     const unsigned n_pair = 2 * (sizeof(pairs) / sizeof(pairs[0]));
     const unsigned n_six = 6 * (sizeof(sixes) / sizeof(sixes[0]));
-    const unsigned n_rbf = NASMC_RBF_INPUTS + NASMC_NEURONS +
-                           NASMC_NEURONS * NASMC_RBF_INPUTS;
+    const unsigned n_rbf = NASMC_RBF_INPUTS + NASMC_NEURONS + NASMC_NEURONS * NASMC_RBF_INPUTS;
     unsigned k = idx % (n_scalar + n_pair + n_six + 2 * n_rbf);
     nasmc_rbf *rbf;
     if (k < n_scalar) return scalars[k];
@@ -65,8 +85,7 @@ static void edit_setting(nasmc_settings *s, fz_reader *r)
         double *f = real_field(s, field);
         *f = fz_double(r);
         if (fz_trace())
-            fprintf(stderr, "setting at offset %td = %g\n",
-                    (const char *)f - (const char *)s, *f);
+            fprintf(stderr, "setting at offset %td = %g\n", (const char *)f - (const char *)s, *f);
         return;
     }
     }
@@ -99,8 +118,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                          memchr(info.message, '\0', sizeof(info.message)) != NULL,
                      "refused without a message");
             FZ_CHECK(strcmp(info.message, info_init.message) == 0,
-                     "validate and init disagree: '%s' vs '%s'", info.message,
-                     info_init.message);
+                     "validate and init disagree: '%s' vs '%s'", info.message, info_init.message);
             return 0;
         }
     }

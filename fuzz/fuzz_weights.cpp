@@ -27,9 +27,8 @@ using nasmc_node::Weights;
 using nasmc_node::WeightsError;
 
 [[noreturn]] void escaped(const char* where, const std::exception* e) {
-  std::fprintf(stderr, "%s let an exception other than WeightsError out: %s: %s\n",
-               where, e ? typeid(*e).name() : "(not a std::exception)",
-               e ? e->what() : "");
+  std::fprintf(stderr, "%s let an exception other than WeightsError out: %s: %s\n", where,
+               e ? typeid(*e).name() : "(not a std::exception)", e ? e->what() : "");
   __builtin_trap();
 }
 
@@ -88,8 +87,8 @@ void check_accepted(const Weights& w, const char* where) {
 
   const std::string text = nasmc_node::format_weights(w);
   Weights back;
-  FZ_CHECK(parse(text, "round trip", &back),
-           "%s: format_weights output refused:\n%s", where, text.c_str());
+  FZ_CHECK(parse(text, "round trip", &back), "%s: format_weights output refused:\n%s", where,
+           text.c_str());
   const double* b = flat(back, &n);
   for (int i = 0; i < n; ++i)
     FZ_CHECK(std::memcmp(&v[i], &b[i], sizeof(double)) == 0,
@@ -101,8 +100,8 @@ void check_accepted(const Weights& w, const char* where) {
   nasmc_settings_default(&settings);
   static nasmc_controller c;
   nasmc_error_info info;
-  FZ_CHECK(nasmc_controller_init(&c, &settings, &info) == NASMC_OK,
-           "default settings refused: %s", info.message);
+  FZ_CHECK(nasmc_controller_init(&c, &settings, &info) == NASMC_OK, "default settings refused: %s",
+           info.message);
   if (!within_settings(c.settings, w)) return;  // the node refuses these
   nasmc_node::apply_weights(w, &c.state);
   fz_check_weights(&c);
@@ -118,7 +117,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Weights w;
   if (parse(text, "parse_weights", &w)) check_accepted(w, "as given");
   const std::string fixed = resigned(text);
-  if (fixed != text && parse(fixed, "parse_weights (resigned)", &w))
-    check_accepted(w, "resigned");
+  if (fixed != text && parse(fixed, "parse_weights (resigned)", &w)) check_accepted(w, "resigned");
   return 0;
 }

@@ -21,7 +21,6 @@ constexpr double kLimitTol = 1e-12;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-
 inline nasmc_settings default_settings(nasmc_controller_type type) {
   nasmc_settings s;
   nasmc_settings_default(&s);
@@ -99,8 +98,7 @@ inline nasmc_trajectory circle() {
   return t;
 }
 
-inline nasmc_input make_input(const nasmc_odometry& o, const nasmc_trajectory& t,
-                       long k) {
+inline nasmc_input make_input(const nasmc_odometry& o, const nasmc_trajectory& t, long k) {
   nasmc_input in;
   nasmc_input_fill(&in, o.pose, o.speed, &t, k * kT0, kT0);
   return in;
@@ -114,17 +112,14 @@ struct Loop {
   nasmc_trajectory traj;
   bool feed_oracle = true;
 
-  Loop(const nasmc_settings& s, const nasmc_plant_settings& ps,
-       const nasmc_trajectory& t)
+  Loop(const nasmc_settings& s, const nasmc_plant_settings& ps, const nasmc_trajectory& t)
       : ctl(make_controller(s)), traj(t) {
     char msg[256] = {0};
     EXPECT_EQ(nasmc_plant_init(&plant, &ps, msg, sizeof msg), 0) << msg;
   }
 
-  void run(int steps,
-           const std::function<void(long, nasmc_input&)>& edit,
-           const std::function<void(long, const nasmc_input&,
-                                    const nasmc_output&)>& visit) {
+  void run(int steps, const std::function<void(long, nasmc_input&)>& edit,
+           const std::function<void(long, const nasmc_input&, const nasmc_output&)>& visit) {
     for (long k = 0; k < steps; ++k) {
       nasmc_odometry o;
       nasmc_plant_measure(&plant, &o);

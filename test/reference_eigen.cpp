@@ -22,9 +22,7 @@ VectorXd vec3(const double v[3]) {
   return r;
 }
 
-double clamp(double v, double lo, double hi) {
-  return v < lo ? lo : (v > hi ? hi : v);
-}
+double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 // Finite and plausible, as controller.h defines it: coordinates within
 // NASMC_MAX_COORDINATE, speeds within NASMC_SPEED_PLAUSIBILITY limits.
@@ -36,8 +34,7 @@ bool acceptable(const nasmc_input& in, const nasmc_settings& s) {
     if (!(std::fabs(in.speed[i]) <= NASMC_SPEED_PLAUSIBILITY * s.max_speed[i])) return false;
   }
   for (const auto& r : in.ref) {
-    if (!(std::fabs(r[0]) <= NASMC_MAX_COORDINATE) ||
-        !(std::fabs(r[1]) <= NASMC_MAX_COORDINATE))
+    if (!(std::fabs(r[0]) <= NASMC_MAX_COORDINATE) || !(std::fabs(r[1]) <= NASMC_MAX_COORDINATE))
       return false;
   }
   return true;
@@ -73,8 +70,8 @@ VectorXd dynamics_g(const VectorXd& kappa) {
   return g;
 }
 
-VectorXd dynamics_step(const VectorXd& kappa, const VectorXd& x,
-                       const VectorXd& u, const VectorXd& delta) {
+VectorXd dynamics_step(const VectorXd& kappa, const VectorXd& x, const VectorXd& u,
+                       const VectorXd& delta) {
   MatrixXd g = dynamics_g(kappa).asDiagonal();
   VectorXd next = dynamics_f(kappa, x) + g * u;
   if (delta.size() == 2) next += delta;
@@ -87,8 +84,8 @@ MatrixXd jacobian(double psi, double a) {
   return j;
 }
 
-VectorXd kinematics_step(const VectorXd& pose, const VectorXd& x, double a,
-                         double t0, const VectorXd& delta_r) {
+VectorXd kinematics_step(const VectorXd& pose, const VectorXd& x, double a, double t0,
+                         const VectorXd& delta_r) {
   MatrixXd b = MatrixXd::Zero(3, 2);
   b.topRows(2) = jacobian(pose(2), a);
   b(2, 1) = 1.0;
@@ -111,17 +108,14 @@ VectorXd point_to_base(const VectorXd& point, double a) {
   return b;
 }
 
-KinematicResult kinematic_control(const VectorXd& gain,
-                                  const VectorXd& saturation, double a,
-                                  double t0, const VectorXd& point,
-                                  const VectorXd& ref_now,
+KinematicResult kinematic_control(const VectorXd& gain, const VectorXd& saturation, double a,
+                                  double t0, const VectorXd& point, const VectorXd& ref_now,
                                   const VectorXd& ref_next) {
   KinematicResult r;
   r.pose_error = ref_now - point.head(2);
   VectorXd v = ref_next - ref_now;
   for (int i = 0; i < 2; ++i) {
-    v(i) += saturation(i) *
-            std::tanh(gain(i) * r.pose_error(i) / saturation(i));
+    v(i) += saturation(i) * std::tanh(gain(i) * r.pose_error(i) / saturation(i));
   }
   MatrixXd m = t0 * jacobian(point(2), a);
   r.x_ref = m.partialPivLu().solve(v);
@@ -151,8 +145,7 @@ VectorXd Rbf::eval(const VectorXd& in) const {
   return out;
 }
 
-NasmcReference::NasmcReference(const nasmc_settings& settings,
-                               const nasmc_state& initial)
+NasmcReference::NasmcReference(const nasmc_settings& settings, const nasmc_state& initial)
     : st_(settings) {
   rbf_f_ = Rbf::from(st_.rbf_f);
   rbf_d_ = Rbf::from(st_.rbf_delta);
@@ -258,8 +251,8 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     out_.status = NASMC_STATUS_INPUT_REJECTED | NASMC_STATUS_ADAPTATION_FROZEN;
     for (int i = 0; i < 2; ++i) {
       const double step = max_accel_(i) * st_.t0;
-      u_prev_(i) = clamp(clamp(0.0, u_prev_(i) - step, u_prev_(i) + step), -max_speed_(i),
-                         max_speed_(i));
+      u_prev_(i) =
+          clamp(clamp(0.0, u_prev_(i) - step, u_prev_(i) + step), -max_speed_(i), max_speed_(i));
       quiet_(i) = std::max(quiet_(i), 2);
     }
     sent_prev_ = zero2;
@@ -276,13 +269,10 @@ const Output& NasmcReference::step(const nasmc_input& in) {
 
   // 1. x_ref(k) at the measured control point.
   const VectorXd point = base_to_point(vec3(in.pose), st_.a);
-  KinematicResult now =
-      kinematic_control(gain, sat, st_.a, t0, point, ref0, ref1);
+  KinematicResult now = kinematic_control(gain, sat, st_.a, t0, point, ref0, ref1);
   // 2. x_ref(k+1) at the pose predicted by (1), no slip.
-  const VectorXd point_next =
-      kinematics_step(point, x, st_.a, t0, VectorXd());
-  KinematicResult next =
-      kinematic_control(gain, sat, st_.a, t0, point_next, ref1, ref2);
+  const VectorXd point_next = kinematics_step(point, x, st_.a, t0, VectorXd());
+  KinematicResult next = kinematic_control(gain, sat, st_.a, t0, point_next, ref1, ref2);
   VectorXd x_ref = now.x_ref;
   VectorXd x_ref_next = next.x_ref;
   for (int i = 0; i < 2; ++i) {
@@ -318,9 +308,8 @@ const Output& NasmcReference::step(const nasmc_input& in) {
         const double err = by_surface ? s(i) : prediction_error;
         const bool rls = st_.adaptation_law == NASMC_LAW_RLS;
         // g_hat multiplies v - x in the relative form, v otherwise.
-        const double g_reg = st_.f_structure == NASMC_F_RELATIVE
-                                 ? u_prev_(i) - x_prev_(i)
-                                 : u_prev_(i);
+        const double g_reg =
+            st_.f_structure == NASMC_F_RELATIVE ? u_prev_(i) - x_prev_(i) : u_prev_(i);
         if (!learn(i)) continue;
         updated = true;
         if (rls) {
@@ -345,8 +334,8 @@ const Output& NasmcReference::step(const nasmc_input& in) {
         }
         // sigma-modification: W <- (1 - sigma) W + dW
         w_f_.row(i) *= 1.0 - st_.leakage;
-        w_delta_.row(i) = (1.0 - st_.leakage) * w_delta_.row(i) +
-                          st_.gamma_delta * err * psi_prev_.transpose();
+        w_delta_.row(i) =
+            (1.0 - st_.leakage) * w_delta_.row(i) + st_.gamma_delta * err * psi_prev_.transpose();
         const double nf = w_f_.row(i).norm();
         if (nf > st_.bound_f) {
           w_f_.row(i) *= st_.bound_f / nf;
@@ -397,13 +386,10 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     case NASMC_NASMC: {
       VectorXd f_hat = w_f_ * phi;
       if (st_.f_structure == NASMC_F_INCREMENT) f_hat += x;
-      if (st_.f_structure == NASMC_F_RELATIVE)
-        f_hat += (VectorXd::Ones(2) - w_g_).cwiseProduct(x);
+      if (st_.f_structure == NASMC_F_RELATIVE) f_hat += (VectorXd::Ones(2) - w_g_).cwiseProduct(x);
       const VectorXd delta_hat = w_delta_ * psi;
-      const VectorXd v = -f_hat - delta_hat + x_ref_next -
-                         rho_.cwiseProduct(e) -
-                         alpha_.cwiseProduct(s) * t0 -
-                         eta_.cwiseProduct(sg) * t0 + u_delta;
+      const VectorXd v = -f_hat - delta_hat + x_ref_next - rho_.cwiseProduct(e) -
+                         alpha_.cwiseProduct(s) * t0 - eta_.cwiseProduct(sg) * t0 + u_delta;
       u = v.cwiseQuotient(w_g_);
       out_.f_hat = f_hat;
       out_.g_hat = w_g_;
@@ -417,8 +403,7 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       const VectorXd& kappa = st_.type == NASMC_SMC ? nominal_kappa_ : oracle_kappa_;
       const VectorXd f = dynamics_f(kappa, x);
       const VectorXd g = dynamics_g(kappa);
-      const VectorXd v = -f + x_ref_next - rho_.cwiseProduct(e) -
-                         alpha_.cwiseProduct(s) * t0 -
+      const VectorXd v = -f + x_ref_next - rho_.cwiseProduct(e) - alpha_.cwiseProduct(s) * t0 -
                          eta_.cwiseProduct(sg) * t0 + u_delta;
       u = v.cwiseQuotient(g);
       out_.f_hat = f;
@@ -429,17 +414,14 @@ const Output& NasmcReference::step(const nasmc_input& in) {
     case NASMC_PID: {
       // Integral: the sum over i < k kept in e_sum (of e = -e_p).
       for (int i = 0; i < 2; ++i) {
-        const double deriv =
-            have_prev_ ? (e_p(i) - e_p_prev_(i)) / t0 : 0.0;
-        u(i) = x_ref(i) + st_.pid_kp[i] * e_p(i) -
-               st_.pid_ki[i] * e_sum_(i) + st_.pid_kd[i] * deriv;
+        const double deriv = have_prev_ ? (e_p(i) - e_p_prev_(i)) / t0 : 0.0;
+        u(i) =
+            x_ref(i) + st_.pid_kp[i] * e_p(i) - st_.pid_ki[i] * e_sum_(i) + st_.pid_kd[i] * deriv;
       }
       break;
     }
     case NASMC_KINEMATIC:
-    default:
-      u = x_ref;
-      break;
+    default: u = x_ref; break;
   }
 
   // 7. Rate, then magnitude; anti-windup of the sliding integral.
@@ -472,8 +454,8 @@ const Output& NasmcReference::step(const nasmc_input& in) {
   // stop the two can disagree, and such a sample teaches nothing.
   for (int i = 0; i < 2; ++i) {
     const double step = max_accel_(i) * t0;
-    const double v = clamp(clamp(u(i), u_prev_(i) - step, u_prev_(i) + step), -max_speed_(i),
-                           max_speed_(i));
+    const double v =
+        clamp(clamp(u(i), u_prev_(i) - step, u_prev_(i) + step), -max_speed_(i), max_speed_(i));
     if (std::fabs(v - u(i)) > 1e-12) quiet_(i) = std::max(quiet_(i), 2);
     u_prev_(i) = v;
   }

@@ -30,14 +30,14 @@ VectorXd dynamics_f(const VectorXd& kappa, const VectorXd& x);
 VectorXd dynamics_g(const VectorXd& kappa);
 // Eq. (2) written as the matrix form x(k+1) = F(x) + G u + delta with
 // G = diag(1/k1, 1/k2). delta may be empty (size 0) for none.
-VectorXd dynamics_step(const VectorXd& kappa, const VectorXd& x,
-                       const VectorXd& u, const VectorXd& delta);
+VectorXd dynamics_step(const VectorXd& kappa, const VectorXd& x, const VectorXd& u,
+                       const VectorXd& delta);
 
 // J(psi) = [cos, -a sin; sin, a cos] of (1).
 MatrixXd jacobian(double psi, double a);
 // Eq. (1): [rx, ry, psi](k+1) = pose + T0 [J; 0 1] x + [delta_r; 0].
-VectorXd kinematics_step(const VectorXd& pose, const VectorXd& x, double a,
-                         double t0, const VectorXd& delta_r);
+VectorXd kinematics_step(const VectorXd& pose, const VectorXd& x, double a, double t0,
+                         const VectorXd& delta_r);
 // Base (axle midpoint) pose -> control point pose and back.
 VectorXd base_to_point(const VectorXd& base, double a);
 VectorXd point_to_base(const VectorXd& point, double a);
@@ -48,10 +48,8 @@ struct KinematicResult {
   VectorXd x_ref;       // [m/s, rad/s]
   VectorXd pose_error;  // r~ = r_ref(k) - r(k) [m]
 };
-KinematicResult kinematic_control(const VectorXd& gain,
-                                  const VectorXd& saturation, double a,
-                                  double t0, const VectorXd& point,
-                                  const VectorXd& ref_now,
+KinematicResult kinematic_control(const VectorXd& gain, const VectorXd& saturation, double a,
+                                  double t0, const VectorXd& point, const VectorXd& ref_now,
                                   const VectorXd& ref_next);
 
 // The RBF layer (14) on scaled inputs z_i = in_i / scale_i:
@@ -101,7 +99,6 @@ class NasmcReference {
   const MatrixXd& rls_covariance(int channel) const { return rls_cov_[channel]; }
   bool have_prev() const { return have_prev_; }
 
-
  private:
   double sgn(double s, int i) const;
 
@@ -112,8 +109,7 @@ class NasmcReference {
   // State.
   MatrixXd w_f_, w_delta_;
   MatrixXd rls_cov_[2];  // P_i, (m + 1) x (m + 1)
-  VectorXd w_g_, e_sum_, x_prev_, u_prev_, s_prev_, x_pred_, phi_prev_,
-      psi_prev_;
+  VectorXd w_g_, e_sum_, x_prev_, u_prev_, s_prev_, x_pred_, phi_prev_, psi_prev_;
   VectorXd e_p_prev_;
   Eigen::VectorXi clipped_prev_;
   // Firmware model with the delay fixed at 0 and the limit detector off:

@@ -68,8 +68,7 @@ TEST(ClosedLoop, DisturbedPentagonNasmcMeetsItsBoundAndBeatsSmc) {
             0.5 * frozen.rms_position_error_after_settle_m);
   // smc is the law with the nominal robot's f and g (a prior model the
   // NA-SMC does without): learning reaches it.
-  EXPECT_LT(nasmc.rms_position_error_after_settle_m,
-            1.1 * smc.rms_position_error_after_settle_m);
+  EXPECT_LT(nasmc.rms_position_error_after_settle_m, 1.1 * smc.rms_position_error_after_settle_m);
 }
 
 // The tracking comparison of bench/tracking: on every shipped scenario
@@ -102,8 +101,9 @@ TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
 // settles on a delay of 2 there, happens to cover it).
 TEST(ClosedLoop, FirmwareScenariosHoldThePath) {
   glob_t g;
-  ASSERT_EQ(glob((nasmc::default_config_dir() + "/scenarios/firmware/*.yaml").c_str(), 0,
-                 nullptr, &g), 0);
+  ASSERT_EQ(
+      glob((nasmc::default_config_dir() + "/scenarios/firmware/*.yaml").c_str(), 0, nullptr, &g),
+      0);
   ASSERT_GE(g.gl_pathc, 6u);
   for (std::size_t i = 0; i < g.gl_pathc; ++i) {
     const Scenario sc = nasmc::load_scenario(g.gl_pathv[i]);
@@ -177,8 +177,8 @@ TEST(ClosedLoop, NominalCircleSurfaceGoesToZeroAndLyapunovDecreases) {
 
   double s_start = 0, s_late = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double mag = std::max(std::fabs(rec.records[k].output.s[0]),
-                                std::fabs(rec.records[k].output.s[1]));
+    const double mag =
+        std::max(std::fabs(rec.records[k].output.s[0]), std::fabs(rec.records[k].output.s[1]));
     if (k < 30) s_start = std::max(s_start, mag);
     if (k >= n - 200) s_late = std::max(s_late, mag);
   }
@@ -232,8 +232,8 @@ TEST(ClosedLoop, NominalCircleBoundaryLayerTakesSurfaceToZero) {
   nasmc::run_closed_loop(sc, s, &rec);
   double s_late = 0;
   for (std::size_t k = rec.records.size() - 200; k < rec.records.size(); ++k)
-    s_late = std::max({s_late, std::fabs(rec.records[k].output.s[0]),
-                       std::fabs(rec.records[k].output.s[1])});
+    s_late = std::max(
+        {s_late, std::fabs(rec.records[k].output.s[0]), std::fabs(rec.records[k].output.s[1])});
   // No switching left inside the layer: S settles far below the band.
   EXPECT_LT(s_late, 1e-4);
 }

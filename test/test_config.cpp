@@ -2,20 +2,18 @@
 // the key.
 #include <gtest/gtest.h>
 
+#include <glob.h>
+#include <unistd.h>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <functional>
-#include <glob.h>
-#include <unistd.h>
 
 #include "nasmc/config.hpp"
 
 namespace {
 
-std::string config_file(const std::string& rel) {
-  return nasmc::default_config_dir() + "/" + rel;
-}
+std::string config_file(const std::string& rel) { return nasmc::default_config_dir() + "/" + rel; }
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -75,9 +73,8 @@ TEST(Config, EveryFirmwareScenarioLoads) {
 TEST(Config, UnknownControllerKeyIsNamed) {
   nasmc_settings s;
   nasmc_settings_default(&s);
-  const std::string err = error_of([&] {
-    nasmc::apply_controller_yaml(YAML::Load("sliding: {lamda: 2}"), &s, "file.yaml");
-  });
+  const std::string err = error_of(
+      [&] { nasmc::apply_controller_yaml(YAML::Load("sliding: {lamda: 2}"), &s, "file.yaml"); });
   EXPECT_NE(err.find("sliding.lamda"), std::string::npos) << err;
   EXPECT_NE(err.find("file.yaml"), std::string::npos) << err;
 }
@@ -85,8 +82,9 @@ TEST(Config, UnknownControllerKeyIsNamed) {
 TEST(Config, WrongCountAndNonNumbersAreNamed) {
   nasmc_settings s;
   nasmc_settings_default(&s);
-  EXPECT_NE(error_of([&] { nasmc::set_controller_setting(&s, "oracle.theta", {1, 2}); })
-                .find("oracle.theta"),
+  EXPECT_NE(error_of([&] {
+              nasmc::set_controller_setting(&s, "oracle.theta", {1, 2});
+            }).find("oracle.theta"),
             std::string::npos);
   const std::string err = error_of(
       [&] { nasmc::apply_controller_yaml(YAML::Load("sliding: {alpha: fast}"), &s, "f"); });
@@ -114,7 +112,8 @@ TEST(Config, OutOfRangeValueFailsValidationByName) {
   const std::string path = write_temp("sample_time: 0\n");
   const std::string err = error_of([&] { nasmc::load_controller_settings(path); });
   EXPECT_NE(err.find("sample_time"), std::string::npos) << err;
-  const std::string path2 = write_temp("projection: {g_min: 0.5, g_max: 0.2}\nadaptation: {g_init: 0.3}\n");
+  const std::string path2 =
+      write_temp("projection: {g_min: 0.5, g_max: 0.2}\nadaptation: {g_init: 0.3}\n");
   const std::string err2 = error_of([&] { nasmc::load_controller_settings(path2); });
   EXPECT_NE(err2.find("g_max"), std::string::npos) << err2;
 }
@@ -134,7 +133,8 @@ TEST(Scenario, UnknownKeysAndBadValuesAreNamed) {
   EXPECT_NE(err_of_text("durations: 3").find("durations"), std::string::npos);
   EXPECT_NE(err_of_text("plant: {slip: 0.1}").find("plant.slip"), std::string::npos);
   EXPECT_NE(err_of_text("trajectory: {type: hexagon}").find("trajectory.type"), std::string::npos);
-  EXPECT_NE(err_of_text("trajectory: {type: circle, radius: -1}").find("radius"), std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: circle, radius: -1}").find("radius"),
+            std::string::npos);
   EXPECT_NE(err_of_text("plant: {theta: [1, 2, 3]}").find("plant.theta"), std::string::npos);
   EXPECT_NE(err_of_text("plant: {delay_steps: 2.5}").find("plant.delay_steps"), std::string::npos);
   EXPECT_NE(err_of_text("duration: .nan").find("duration"), std::string::npos);
@@ -212,8 +212,7 @@ TEST(Scenario, TrajectoryKeyOfAnotherTypeIsRefusedByName) {
                         "heading: 0}"),
             "");
   EXPECT_EQ(err_of_text("trajectory: {type: circle, radius: 1, speed: 0.2, center: [0, 1]}"), "");
-  EXPECT_EQ(err_of_text("trajectory: {type: lemniscate, size: 1, period: 60, center: [0, 0]}"),
-            "");
+  EXPECT_EQ(err_of_text("trajectory: {type: lemniscate, size: 1, period: 60, center: [0, 0]}"), "");
 }
 
 TEST(Scenario, PathFasterThanTheLimitsIsRefusedWithValueAndLimit) {

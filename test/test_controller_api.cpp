@@ -61,8 +61,7 @@ TEST(ControllerUpdateSettings, RefusesAnInvalidSetAndKeepsTheOldOne) {
   s.alpha[1] = 2.0 / s.t0;  // alpha T0 > 1
   nasmc_error_info info;
   EXPECT_EQ(nasmc_controller_update_settings(&c, &s, &info), NASMC_ERR_INVALID_SETTING);
-  EXPECT_NE(std::string(info.message).find("sliding.alpha[1]"), std::string::npos)
-      << info.message;
+  EXPECT_NE(std::string(info.message).find("sliding.alpha[1]"), std::string::npos) << info.message;
   EXPECT_EQ(std::memcmp(&c, &before, sizeof c), 0);
   s = c.settings;
   s.type = NASMC_SMC;
@@ -111,8 +110,7 @@ struct WeightSet {
 
 nasmc_error set(nasmc_controller* c, const WeightSet& w, nasmc_error_info* info,
                 int neurons = NASMC_NEURONS) {
-  return nasmc_controller_set_weights(c, neurons, &w.w_f[0][0], w.w_g, &w.w_delta[0][0],
-                                      info);
+  return nasmc_controller_set_weights(c, neurons, &w.w_f[0][0], w.w_g, &w.w_delta[0][0], info);
 }
 
 TEST(ControllerSetWeights, TakesValidWeights) {
@@ -148,9 +146,9 @@ TEST(ControllerSetWeights, RefusesWhatTheSettingsExclude) {
   nan.w_f[0][0] = std::nan("");
   refused(nan, "not finite");
   const WeightSet w;
-  EXPECT_EQ(nasmc_controller_set_weights(&c, NASMC_NEURONS, nullptr, w.w_g,
-                                         &w.w_delta[0][0], &info),
-            NASMC_ERR_NULL);
+  EXPECT_EQ(
+      nasmc_controller_set_weights(&c, NASMC_NEURONS, nullptr, w.w_g, &w.w_delta[0][0], &info),
+      NASMC_ERR_NULL);
 }
 
 TEST(ControllerSetOracleTheta, RefusesAModelValidationWouldRefuse) {

@@ -67,10 +67,11 @@ TEST(ControllerStep, FreezeAdaptationKeepsTheWeights) {
   loop.run(60, nullptr, nullptr);
   const nasmc_state before = loop.ctl.state;
   bool frozen_flag = true;
-  loop.run(20, [](long, nasmc_input& in) { in.freeze_adaptation = 1; },
-           [&](long, const nasmc_input&, const nasmc_output& out) {
-             frozen_flag = frozen_flag && (out.status & NASMC_STATUS_ADAPTATION_FROZEN);
-           });
+  loop.run(
+      20, [](long, nasmc_input& in) { in.freeze_adaptation = 1; },
+      [&](long, const nasmc_input&, const nasmc_output& out) {
+        frozen_flag = frozen_flag && (out.status & NASMC_STATUS_ADAPTATION_FROZEN);
+      });
   EXPECT_TRUE(frozen_flag);
   const nasmc_state& st = loop.ctl.state;
   EXPECT_EQ(std::memcmp(st.w_f, before.w_f, sizeof st.w_f), 0);

@@ -104,7 +104,9 @@ TEST(ControllerStep, AdaptiveWithTrueThetaContractsSpeedErrorByOneMinusKT0) {
   int checked = 0;
   loop.run(300, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
     ASSERT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED |
-                            NASMC_STATUS_REF_LIMITED), 0u) << k;
+                            NASMC_STATUS_REF_LIMITED),
+              0u)
+        << k;
     if (k > 0) {
       for (int i = 0; i < 2; ++i) {
         EXPECT_NEAR(out.e[i], (1.0 - kK * kT0) * prev_e[i], 1e-9) << k << " " << i;
@@ -134,7 +136,9 @@ TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
   double prev_s[2] = {0, 0};
   loop.run(200, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
     ASSERT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED |
-                            NASMC_STATUS_REF_LIMITED), 0u) << k;
+                            NASMC_STATUS_REF_LIMITED),
+              0u)
+        << k;
     if (k > 0) {
       for (int i = 0; i < 2; ++i) {
         const double sg = (prev_s[i] > 0) - (prev_s[i] < 0);
@@ -175,8 +179,8 @@ TEST(ControllerStep, LeastSquaresStepMatchesHandArithmetic) {
   c.state.have_prev = 1;
   nasmc_input in;
   std::memset(&in, 0, sizeof in);
-  in.speed[0] = 0.27;  // r = +0.02
-  in.speed[1] = -0.13; // r = -0.03
+  in.speed[0] = 0.27;   // r = +0.02
+  in.speed[1] = -0.13;  // r = -0.03
   nasmc_output out;
   nasmc_controller_step(&c, &in, &out);
   ASSERT_EQ(out.status & NASMC_STATUS_INPUT_REJECTED, 0u);

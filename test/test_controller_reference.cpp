@@ -17,16 +17,16 @@ using namespace nasmc_test;
 constexpr double kMatch = 1e-9;  // core vs reference
 constexpr int kLockstepSteps = 400;
 
-void expect_vec(const char* what, const double* core,
-                const Eigen::VectorXd& ref, long k, double tol = kMatch) {
+void expect_vec(const char* what, const double* core, const Eigen::VectorXd& ref, long k,
+                double tol = kMatch) {
   for (int i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(core[i], ref(i), tol) << what << "[" << i << "] at step " << k;
   }
 }
 
 // Runs the core and the reference in lockstep on the same inputs.
-void lockstep(const nasmc_settings& s, const nasmc_plant_settings& ps,
-              const nasmc_trajectory& traj, int steps, unsigned* seen_status,
+void lockstep(const nasmc_settings& s, const nasmc_plant_settings& ps, const nasmc_trajectory& traj,
+              int steps, unsigned* seen_status,
               const std::function<void(long, nasmc_input&)>& edit = nullptr) {
   Loop loop(s, ps, traj);
   // From the documented seeded draw, not from a copy of the core's state.
@@ -162,20 +162,20 @@ TEST(ControllerVsReference, NasmcWithSignAndNoBoundaryLayerMatches) {
 }
 
 TEST(ControllerVsReference, SmcMatchesOverAClosedLoop) {
-  lockstep(default_settings(NASMC_SMC), disturbed_plant(), pentagon(),
-           kLockstepSteps, nullptr, rough_inputs);
+  lockstep(default_settings(NASMC_SMC), disturbed_plant(), pentagon(), kLockstepSteps, nullptr,
+           rough_inputs);
 }
 
 TEST(ControllerVsReference, KinematicMatchesOverAClosedLoop) {
-  lockstep(default_settings(NASMC_KINEMATIC), disturbed_plant(), pentagon(),
-           kLockstepSteps, nullptr, rough_inputs);
+  lockstep(default_settings(NASMC_KINEMATIC), disturbed_plant(), pentagon(), kLockstepSteps,
+           nullptr, rough_inputs);
 }
 
 // controller.h: NASMC_ORACLE is eq. (13) with the true f and g; (13) has
 // no robust term u_Delta, so the default robust_enabled must not change it.
 TEST(ControllerVsReference, OracleMatchesOverAClosedLoop) {
-  lockstep(default_settings(NASMC_ORACLE), disturbed_plant(), pentagon(),
-           kLockstepSteps, nullptr, rough_inputs);
+  lockstep(default_settings(NASMC_ORACLE), disturbed_plant(), pentagon(), kLockstepSteps, nullptr,
+           rough_inputs);
 }
 
 TEST(ControllerVsReference, OracleWithoutRobustTermMatches) {
@@ -198,8 +198,7 @@ TEST(ControllerVsReference, PidMatchesOverAClosedLoop) {
 TEST(ControllerVsReference, NasmcMatchesWithADelayedPlant) {
   nasmc_plant_settings ps = disturbed_plant();
   ps.delay_steps = 2;
-  lockstep(default_settings(NASMC_NASMC), ps, pentagon(), kLockstepSteps, nullptr,
-           rough_inputs);
+  lockstep(default_settings(NASMC_NASMC), ps, pentagon(), kLockstepSteps, nullptr, rough_inputs);
 }
 
 }  // namespace

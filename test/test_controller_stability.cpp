@@ -19,8 +19,7 @@ using namespace nasmc_test;
 
 TEST(ControllerStep, CommandsStayWithinSpeedAndRateLimitsForEveryType) {
   for (nasmc_controller_type type :
-       {NASMC_NASMC, NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ORACLE,
-        NASMC_ADAPTIVE}) {
+       {NASMC_NASMC, NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ORACLE, NASMC_ADAPTIVE}) {
     nasmc_settings s = default_settings(type);
     s.eta[0] *= 20;  // an aggressive reaching law, to hit the limits
     s.eta[1] *= 20;
@@ -82,7 +81,6 @@ TEST(ControllerStep, WeightsStayInTheCompactSetUnderPersistentDisturbance) {
 }
 
 // --------------------------------------------------- convergence, eq. (31)
-
 
 TEST(ControllerStep, NominalModelDrivesSToZeroAndLyapunovDecreases) {
   constexpr int kSteps = 3000;

@@ -19,8 +19,7 @@ bool message_names(const char* msg, std::initializer_list<const char*> names) {
   return false;
 }
 
-void expect_refused(const nasmc_settings& s,
-                    std::initializer_list<const char*> names,
+void expect_refused(const nasmc_settings& s, std::initializer_list<const char*> names,
                     const char* what) {
   nasmc_controller c;
   nasmc_error_info info;

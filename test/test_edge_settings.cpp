@@ -26,8 +26,8 @@ const double kInf = std::numeric_limits<double>::infinity();
 struct EdgeCase {
   std::string name;
   std::function<void(nasmc_settings*)> edit;  // the same edit on the C struct
-  std::string yaml;                            // ... and as a settings file
-  std::string names;                           // the key the errors must name
+  std::string yaml;                           // ... and as a settings file
+  std::string names;                          // the key the errors must name
 };
 
 std::vector<EdgeCase> refused_cases() {
@@ -42,8 +42,8 @@ std::vector<EdgeCase> refused_cases() {
        "sliding: {lambda: [-1, 1]}", "sliding.lambda"},
       {"alpha_zero", [](nasmc_settings* s) { s->alpha[0] = s->alpha[1] = 0.0; },
        "sliding: {alpha: 0}", "sliding.alpha"},
-      {"alpha_negative", [](nasmc_settings* s) { s->alpha[1] = -2.0; },
-       "sliding: {alpha: [2, -2]}", "sliding.alpha"},
+      {"alpha_negative", [](nasmc_settings* s) { s->alpha[1] = -2.0; }, "sliding: {alpha: [2, -2]}",
+       "sliding.alpha"},
       {"eta_negative", [](nasmc_settings* s) { s->eta[0] = -0.01; },
        "sliding: {eta: [-0.01, 0.01]}", "sliding.eta"},
       {"boundary_layer_negative", [](nasmc_settings* s) { s->boundary_layer[1] = -0.1; },
@@ -54,8 +54,8 @@ std::vector<EdgeCase> refused_cases() {
        "adaptation: {gamma_g: -0.5}", "adaptation.gamma_g"},
       {"gamma_delta_negative", [](nasmc_settings* s) { s->gamma_delta = -0.1; },
        "adaptation: {gamma_delta: -0.1}", "adaptation.gamma_delta"},
-      {"bound_f_zero", [](nasmc_settings* s) { s->bound_f = 0.0; },
-       "projection: {bound_f: 0}", "projection.bound_f"},
+      {"bound_f_zero", [](nasmc_settings* s) { s->bound_f = 0.0; }, "projection: {bound_f: 0}",
+       "projection.bound_f"},
       {"bound_delta_negative", [](nasmc_settings* s) { s->bound_delta = -1.0; },
        "projection: {bound_delta: -1}", "projection.bound_delta"},
       {"robust_max_zero", [](nasmc_settings* s) { s->robust_max[0] = 0.0; },
@@ -68,8 +68,8 @@ std::vector<EdgeCase> refused_cases() {
        "adaptation: {leakage: -1.0e-5}", "adaptation.leakage"},
       {"leakage_above_limit", [](nasmc_settings* s) { s->leakage = 0.5; },
        "adaptation: {leakage: 0.5}", "adaptation.leakage"},
-      {"robust_gain_zero", [](nasmc_settings* s) { s->robust_gain = 0.0; },
-       "robust: {gain: 0}", "robust.gain"},
+      {"robust_gain_zero", [](nasmc_settings* s) { s->robust_gain = 0.0; }, "robust: {gain: 0}",
+       "robust.gain"},
       {"robust_gain_above_one", [](nasmc_settings* s) { s->robust_gain = 1.5; },
        "robust: {gain: 1.5}", "robust.gain"},
       {"rls_forgetting_zero", [](nasmc_settings* s) { s->rls_forgetting = 0.0; },
@@ -84,25 +84,22 @@ std::vector<EdgeCase> refused_cases() {
        "limits: {max_speed: [0, 1.745]}", "limits.max_speed"},
       {"max_accel_negative", [](nasmc_settings* s) { s->max_accel[1] = -5.0; },
        "limits: {max_accel: [1, -5]}", "limits.max_accel"},
-      {"pid_kp_negative", [](nasmc_settings* s) { s->pid_kp[0] = -1.0; },
-       "pid: {kp: [-1, 0.92]}", "pid.kp"},
+      {"pid_kp_negative", [](nasmc_settings* s) { s->pid_kp[0] = -1.0; }, "pid: {kp: [-1, 0.92]}",
+       "pid.kp"},
       {"adaptive_k_zero", [](nasmc_settings* s) { s->adaptive_k[0] = 0.0; },
        "adaptive: {k: [0, 4]}", "adaptive.k"},
       {"rbf_width_zero", [](nasmc_settings* s) { s->rbf_f.width[2] = 0.0; },
        "rbf_f: {width: [2, 2, 0, 2, 2]}", "rbf_f.width"},
       {"rbf_scale_negative", [](nasmc_settings* s) { s->rbf_delta.scale[0] = -0.1; },
-       "rbf_delta: {scale: [-0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745]}",
-       "rbf_delta.scale"},
+       "rbf_delta: {scale: [-0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745]}", "rbf_delta.scale"},
       {"offset_zero", [](nasmc_settings* s) { s->a = 0.0; }, "control_point_offset: 0",
        "control_point_offset"},
       // The sample time.
       {"t0_zero", [](nasmc_settings* s) { s->t0 = 0.0; }, "sample_time: 0", "sample_time"},
-      {"t0_negative", [](nasmc_settings* s) { s->t0 = -0.1; }, "sample_time: -0.1",
-       "sample_time"},
+      {"t0_negative", [](nasmc_settings* s) { s->t0 = -0.1; }, "sample_time: -0.1", "sample_time"},
       {"t0_too_small", [](nasmc_settings* s) { s->t0 = 5e-5; }, "sample_time: 5.0e-5",
        "sample_time"},
-      {"t0_huge", [](nasmc_settings* s) { s->t0 = 1e6; }, "sample_time: 1.0e6",
-       "sample_time"},
+      {"t0_huge", [](nasmc_settings* s) { s->t0 = 1e6; }, "sample_time: 1.0e6", "sample_time"},
       {"t0_enormous", [](nasmc_settings* s) { s->t0 = 1e300; }, "sample_time: 1.0e300",
        "sample_time"},
       // A long T0 inside [1e-4, 10] s breaks lambda T0 <= 1 first: the
@@ -119,13 +116,16 @@ std::vector<EdgeCase> refused_cases() {
       {"g_init_above_g_max", [](nasmc_settings* s) { s->g_init[0] = 3.0; },
        "adaptation: {g_init: [3, 1]}", "adaptation.g_init"},
       {"g_min_zero",
-       [](nasmc_settings* s) { s->g_min = 0.0; s->g_init[0] = s->g_init[1] = 0.0; },
+       [](nasmc_settings* s) {
+         s->g_min = 0.0;
+         s->g_init[0] = s->g_init[1] = 0.0;
+       },
        "projection: {g_min: 0}\nadaptation: {g_init: 0}", "g_min"},
-      {"g_min_negative", [](nasmc_settings* s) { s->g_min = -0.1; },
-       "projection: {g_min: -0.1}", "projection.g_min"},
+      {"g_min_negative", [](nasmc_settings* s) { s->g_min = -0.1; }, "projection: {g_min: -0.1}",
+       "projection.g_min"},
       // An empty [g_min, g_max] is reported as such, before g_init.
-      {"g_max_below_g_min", [](nasmc_settings* s) { s->g_max = 0.05; },
-       "projection: {g_max: 0.05}", "projection.g_max"},
+      {"g_max_below_g_min", [](nasmc_settings* s) { s->g_max = 0.05; }, "projection: {g_max: 0.05}",
+       "projection.g_max"},
   };
 }
 
@@ -135,26 +135,24 @@ std::vector<EdgeCase> non_finite_cases() {
   std::string zeros;  // 39 of the 40 centre coordinates
   for (int i = 0; i < NASMC_NEURONS * NASMC_RBF_INPUTS - 1; ++i) zeros += "0, ";
   return {
-      {"t0_nan", [](nasmc_settings* s) { s->t0 = kNaN; }, "sample_time: .nan",
-       "sample_time"},
-      {"t0_inf", [](nasmc_settings* s) { s->t0 = kInf; }, "sample_time: .inf",
-       "sample_time"},
-      {"alpha_nan", [](nasmc_settings* s) { s->alpha[0] = kNaN; },
-       "sliding: {alpha: [.nan, 2]}", "sliding.alpha"},
+      {"t0_nan", [](nasmc_settings* s) { s->t0 = kNaN; }, "sample_time: .nan", "sample_time"},
+      {"t0_inf", [](nasmc_settings* s) { s->t0 = kInf; }, "sample_time: .inf", "sample_time"},
+      {"alpha_nan", [](nasmc_settings* s) { s->alpha[0] = kNaN; }, "sliding: {alpha: [.nan, 2]}",
+       "sliding.alpha"},
       {"gain_nan", [](nasmc_settings* s) { s->kinematic.gain[1] = kNaN; },
        "kinematic:\n  gain: [0.2, .NaN]", "kinematic.gain"},
       {"gamma_g_minus_inf", [](nasmc_settings* s) { s->gamma_g = -kInf; },
        "adaptation: {gamma_g: -.inf}", "adaptation.gamma_g"},
-      {"bound_f_nan", [](nasmc_settings* s) { s->bound_f = kNaN; },
-       "projection: {bound_f: .nan}", "projection.bound_f"},
+      {"bound_f_nan", [](nasmc_settings* s) { s->bound_f = kNaN; }, "projection: {bound_f: .nan}",
+       "projection.bound_f"},
       {"g_init_nan", [](nasmc_settings* s) { s->g_init[0] = kNaN; },
        "adaptation: {g_init: [.nan, 1]}", "adaptation.g_init"},
-      {"g_max_inf", [](nasmc_settings* s) { s->g_max = kInf; },
-       "projection: {g_max: .inf}", "projection.g_max"},
+      {"g_max_inf", [](nasmc_settings* s) { s->g_max = kInf; }, "projection: {g_max: .inf}",
+       "projection.g_max"},
       {"rls_forgetting_nan", [](nasmc_settings* s) { s->rls_forgetting = kNaN; },
        "adaptation: {rls_forgetting: .nan}", "adaptation.rls_forgetting"},
-      {"robust_gain_inf", [](nasmc_settings* s) { s->robust_gain = kInf; },
-       "robust: {gain: .inf}", "robust.gain"},
+      {"robust_gain_inf", [](nasmc_settings* s) { s->robust_gain = kInf; }, "robust: {gain: .inf}",
+       "robust.gain"},
       {"rbf_centre_nan", [](nasmc_settings* s) { s->rbf_f.centre[4][7] = kNaN; },
        "rbf_f:\n  centres: [" + zeros + ".nan]", "rbf_f.centres"},
       {"oracle_theta_inf", [](nasmc_settings* s) { s->oracle_theta.theta[2] = kInf; },
@@ -172,11 +170,9 @@ std::vector<EdgeCase> accepted_cases() {
        "sliding: {alpha: 10}", ""},
       {"g_init_at_g_min", [](nasmc_settings* s) { s->g_init[0] = s->g_min; },
        "adaptation: {g_init: [0.1, 1]}", ""},
-      {"gammas_zero",
-       [](nasmc_settings* s) { s->gamma_f = s->gamma_g = s->gamma_delta = 0.0; },
+      {"gammas_zero", [](nasmc_settings* s) { s->gamma_f = s->gamma_g = s->gamma_delta = 0.0; },
        "adaptation: {gamma_f: 0, gamma_g: 0, gamma_delta: 0}", ""},
-      {"eta_zero", [](nasmc_settings* s) { s->eta[0] = s->eta[1] = 0.0; },
-       "sliding: {eta: 0}", ""},
+      {"eta_zero", [](nasmc_settings* s) { s->eta[0] = s->eta[1] = 0.0; }, "sliding: {eta: 0}", ""},
       {"rls_no_forgetting", [](nasmc_settings* s) { s->rls_forgetting = 1.0; },
        "adaptation: {rls_forgetting: 1}", ""},
       {"robust_gain_as_printed", [](nasmc_settings* s) { s->robust_gain = 1.0; },

@@ -22,8 +22,7 @@ nasmc_settings controller_defaults() {
   return s;
 }
 
-nasmc_plant_settings robot(nasmc_robot_id id, double accel_lin, double accel_ang,
-                           int delay) {
+nasmc_plant_settings robot(nasmc_robot_id id, double accel_lin, double accel_ang, int delay) {
   nasmc_plant_settings p;
   nasmc_plant_settings_default(&p);
   p.theta = *nasmc_robot_theta(id);
@@ -96,7 +95,8 @@ TEST(LimitDetector, FindsAFirmwareLimitItWasNotTold) {
       g_lowest = std::fmin(g_lowest, run.ctl.state.w_g[0]);
       last = out;
     });
-    EXPECT_NEAR(last.accel_limit[0], 0.3, 0.2 * 0.3) << nasmc_robot_name(static_cast<nasmc_robot_id>(id));
+    EXPECT_NEAR(last.accel_limit[0], 0.3, 0.2 * 0.3)
+        << nasmc_robot_name(static_cast<nasmc_robot_id>(id));
     EXPECT_TRUE(last.status & NASMC_STATUS_LIMIT_OBSERVED);
     EXPECT_EQ(last.accel_limit[1], s.max_accel[1]);
     run.steps(1000, [&](long, const nasmc_output&) {
@@ -269,8 +269,7 @@ TEST(AppliedCommand, SetLimitsKeepsWhatWasLearned) {
   EXPECT_EQ(run.ctl.state.fw.accel_limit[0], 0.4);
   EXPECT_EQ(run.ctl.settings.max_speed[0], 0.5);
   const double bad[2] = {-1.0, 2.0};
-  EXPECT_EQ(nasmc_controller_set_limits(&run.ctl, speed, bad, &info),
-            NASMC_ERR_INVALID_SETTING);
+  EXPECT_EQ(nasmc_controller_set_limits(&run.ctl, speed, bad, &info), NASMC_ERR_INVALID_SETTING);
   EXPECT_NE(std::string(info.message).find("max_accel"), std::string::npos) << info.message;
   EXPECT_EQ(run.ctl.settings.max_accel[0], 0.4);  // refused: unchanged
   EXPECT_EQ(nasmc_controller_set_limits(nullptr, speed, accel, &info), NASMC_ERR_NULL);
@@ -299,8 +298,8 @@ TEST(Predictor, DelayCostsLittleWhenPredicted) {
       });
       rms[delay == 0 ? 0 : 1] = std::sqrt(sq / n);
     }
-    EXPECT_LT(rms[1], 2.0 * rms[0] + 0.002) << nasmc_controller_type_name(type) << " "
-                                            << rms[0] << " " << rms[1];
+    EXPECT_LT(rms[1], 2.0 * rms[0] + 0.002)
+        << nasmc_controller_type_name(type) << " " << rms[0] << " " << rms[1];
   }
 }
 

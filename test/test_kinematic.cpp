@@ -74,8 +74,7 @@ TEST(Kinematic, CommandInvertsTheJacobian) {
                             kT0 * (s * x_ref[0] + kA * c * x_ref[1])};
     for (int i = 0; i < 2; ++i) {
       const double err = ref_now[i] - point[i];
-      const double want = ref_next[i] - ref_now[i] +
-                          kSat * std::tanh(kGain * err / kSat);
+      const double want = ref_next[i] - ref_now[i] + kSat * std::tanh(kGain * err / kSat);
       EXPECT_NEAR(move[i], want, kTight) << "psi=" << psi;
     }
   }
@@ -150,8 +149,7 @@ TEST(Kinematic, CoreAgreesWithEigenReference) {
   sat << 0.15, 0.15;
   for (int k = 0; k < 60; ++k) {
     const double t = 0.37 * k;
-    const double point[3] = {std::cos(t), 0.5 * std::sin(2 * t),
-                             std::fmod(t, 2 * kPi) - kPi};
+    const double point[3] = {std::cos(t), 0.5 * std::sin(2 * t), std::fmod(t, 2 * kPi) - kPi};
     const double ref_now[2] = {std::cos(t) + 0.3 * std::sin(5 * t), 0.1 * k};
     const double ref_next[2] = {ref_now[0] + 0.02, ref_now[1] - 0.01};
     double x_ref[2], err[2];

@@ -9,16 +9,15 @@
 
 namespace {
 
-constexpr double kT0 = 0.1;      // [s]
-constexpr double kA = 0.2;       // [m]
+constexpr double kT0 = 0.1;  // [s]
+constexpr double kA = 0.2;   // [m]
 constexpr double kTight = 1e-12;
-constexpr double kHand = 1e-9;   // hand values carry ~12 digits
+constexpr double kHand = 1e-9;  // hand values carry ~12 digits
 constexpr double kPi = 3.14159265358979323846;
 
 // Pioneer 2 with on-board computer, as identified by the same group
 // (De La Cruz and Carelli 2008; Martins et al. 2008).
-const double kP2Theta[6] = {0.3037, 0.2768, -0.0004018,
-                            0.9835, 0.003818, 1.0725};
+const double kP2Theta[6] = {0.3037, 0.2768, -0.0004018, 0.9835, 0.003818, 1.0725};
 
 nasmc_theta theta_of(const double th[6]) {
   nasmc_theta t;
@@ -108,10 +107,8 @@ TEST(Model, DynamicsStepIsEulerOfTheContinuousModel) {
     const double x[2] = {0.31, -0.7}, u[2] = {0.25, 0.9};
     double next[2];
     nasmc_dynamics_step(&k, x, u, nullptr, next);
-    const double e1 = x[0] + kT0 * (t[2] / t[0] * x[1] * x[1] -
-                                    t[3] / t[0] * x[0] + u[0] / t[0]);
-    const double e2 = x[1] + kT0 * (-t[4] / t[1] * x[0] * x[1] -
-                                    t[5] / t[1] * x[1] + u[1] / t[1]);
+    const double e1 = x[0] + kT0 * (t[2] / t[0] * x[1] * x[1] - t[3] / t[0] * x[0] + u[0] / t[0]);
+    const double e2 = x[1] + kT0 * (-t[4] / t[1] * x[0] * x[1] - t[5] / t[1] * x[1] + u[1] / t[1]);
     EXPECT_NEAR(next[0], e1, kTight) << nasmc_robot_name(static_cast<nasmc_robot_id>(robot));
     EXPECT_NEAR(next[1], e2, kTight) << nasmc_robot_name(static_cast<nasmc_robot_id>(robot));
   }
@@ -121,20 +118,17 @@ TEST(Model, RobotTableHoldsTheIdentifiedSets) {
   const nasmc_theta* p2 = nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
   ASSERT_NE(p2, nullptr);
   for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(p2->theta[i], kP2Theta[i]);
-  const double p3_no_laser[6] = {0.5338, 0.2168, -0.0134,
-                                 0.9560, -0.0843, 1.0590};
+  const double p3_no_laser[6] = {0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590};
   const nasmc_theta* p3 = nasmc_robot_theta(NASMC_ROBOT_P3DX_WITHOUT_LASER);
   ASSERT_NE(p3, nullptr);
   for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(p3->theta[i], p3_no_laser[i]);
-  const double p2_no_pc[6] = {0.1992, 0.13736, 0.001954,
-                              0.9907, 0.01554, 0.9866};
+  const double p2_no_pc[6] = {0.1992, 0.13736, 0.001954, 0.9907, 0.01554, 0.9866};
   const nasmc_theta* p2b = nasmc_robot_theta(NASMC_ROBOT_P2_WITHOUT_COMPUTER);
   ASSERT_NE(p2b, nullptr);
   for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(p2b->theta[i], p2_no_pc[i]);
   EXPECT_EQ(nasmc_robot_theta(NASMC_ROBOT_COUNT), nullptr);
   EXPECT_EQ(nasmc_robot_name(NASMC_ROBOT_COUNT), nullptr);
-  EXPECT_STREQ(nasmc_robot_name(NASMC_ROBOT_P2_WITH_COMPUTER),
-               "p2_with_computer");
+  EXPECT_STREQ(nasmc_robot_name(NASMC_ROBOT_P2_WITH_COMPUTER), "p2_with_computer");
 }
 
 TEST(Model, KinematicsStepMatchesHandArithmetic) {
@@ -182,15 +176,15 @@ TEST(Model, CoreAgreesWithEigenReferenceOverAGrid) {
         const double d[2] = {0.01 * x1, -0.02 * x2};
         double next[2];
         nasmc_dynamics_step(&k, x, u, d, next);
-        const Eigen::VectorXd nr = nasmc_ref::dynamics_step(
-            kr, to_vec(x, 2), to_vec(u, 2), to_vec(d, 2));
+        const Eigen::VectorXd nr =
+            nasmc_ref::dynamics_step(kr, to_vec(x, 2), to_vec(u, 2), to_vec(d, 2));
         EXPECT_NEAR(next[0], nr(0), kTight);
         EXPECT_NEAR(next[1], nr(1), kTight);
         const double pose[3] = {x1, x2, 0.7 * x1 + x2};
         double pn[3];
         nasmc_kinematics_step(pose, x, kA, kT0, d, pn);
-        const Eigen::VectorXd pr = nasmc_ref::kinematics_step(
-            to_vec(pose, 3), to_vec(x, 2), kA, kT0, to_vec(d, 2));
+        const Eigen::VectorXd pr =
+            nasmc_ref::kinematics_step(to_vec(pose, 3), to_vec(x, 2), kA, kT0, to_vec(d, 2));
         for (int i = 0; i < 3; ++i) EXPECT_NEAR(pn[i], pr(i), kTight);
       }
     }

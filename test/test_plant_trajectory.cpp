@@ -88,10 +88,8 @@ TEST(Plant, FollowsEquationsTwoAndOneWithoutDisturbance) {
   s.initial_pose[2] = 0.3;
   s.max_accel[0] = s.max_accel[1] = 100.0;  // no rate clamp here
   nasmc_plant p = make_plant(s);
-  const Eigen::VectorXd kappa =
-      nasmc_ref::kappa_from_theta(to_vec(s.theta.theta, 6), kT0);
-  Eigen::VectorXd point =
-      nasmc_ref::base_to_point(to_vec(s.initial_pose, 3), kA);
+  const Eigen::VectorXd kappa = nasmc_ref::kappa_from_theta(to_vec(s.theta.theta, 6), kT0);
+  Eigen::VectorXd point = nasmc_ref::base_to_point(to_vec(s.initial_pose, 3), kA);
   Eigen::VectorXd speed = Eigen::VectorXd::Zero(2);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(p.point[i], point(i), kTight);
   for (int k = 0; k < 100; ++k) {
@@ -181,11 +179,14 @@ TEST(Plant, LoadChangeScalesBaseThetaFromItsTime) {
     // A step wholly before a change time uses the older theta, one that
     // starts after it the newer. (The step across the time is left open.)
     if (t_start + kT0 < kChange1 - 1e-9) {
-      EXPECT_LT((got - nasmc_ref::dynamics_step(k0, speed, to_vec(cmd, 2), none)).norm(), 1e-12) << k;
+      EXPECT_LT((got - nasmc_ref::dynamics_step(k0, speed, to_vec(cmd, 2), none)).norm(), 1e-12)
+          << k;
     } else if (t_start > kChange1 && t_start + kT0 < kChange2 - 1e-9) {
-      EXPECT_LT((got - nasmc_ref::dynamics_step(k1, speed, to_vec(cmd, 2), none)).norm(), 1e-12) << k;
+      EXPECT_LT((got - nasmc_ref::dynamics_step(k1, speed, to_vec(cmd, 2), none)).norm(), 1e-12)
+          << k;
     } else if (t_start > kChange2) {
-      EXPECT_LT((got - nasmc_ref::dynamics_step(k2, speed, to_vec(cmd, 2), none)).norm(), 1e-12) << k;
+      EXPECT_LT((got - nasmc_ref::dynamics_step(k2, speed, to_vec(cmd, 2), none)).norm(), 1e-12)
+          << k;
     }
   }
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(p.theta_now.theta[i], th2(i), kTight);
@@ -243,9 +244,8 @@ TEST(Plant, OdometryNoiseHasTheRequestedSpread) {
   for (int n = 0; n < kN; ++n) {
     nasmc_odometry o;
     nasmc_plant_measure(&p, &o);
-    const double d[5] = {o.pose[0] - base(0), o.pose[1] - base(1),
-                         o.pose[2] - base(2), o.speed[0] - p.speed[0],
-                         o.speed[1] - p.speed[1]};
+    const double d[5] = {o.pose[0] - base(0), o.pose[1] - base(1), o.pose[2] - base(2),
+                         o.speed[0] - p.speed[0], o.speed[1] - p.speed[1]};
     for (int i = 0; i < 5; ++i) {
       sum[i] += d[i];
       sq[i] += d[i] * d[i];
@@ -271,8 +271,8 @@ TEST(Plant, SpeedBiasAddsToEquationTwo) {
     const double cmd[2] = {0.2, 0.1};
     const Eigen::VectorXd speed = to_vec(p.speed, 2);
     nasmc_plant_step(&p, cmd);
-    const Eigen::VectorXd want = nasmc_ref::dynamics_step(
-        kappa, speed, to_vec(cmd, 2), to_vec(s.speed_bias, 2));
+    const Eigen::VectorXd want =
+        nasmc_ref::dynamics_step(kappa, speed, to_vec(cmd, 2), to_vec(s.speed_bias, 2));
     EXPECT_NEAR(p.speed[0], want(0), kTight);
     EXPECT_NEAR(p.speed[1], want(1), kTight);
   }

@@ -18,29 +18,28 @@
 
 namespace {
 
-constexpr long kSteps = 10000000;     // the 10^7, whatever it costs
-constexpr long kLoadPeriod = 1000;    // steps between load changes (100 s)
-constexpr long kReturnWindow = 200;   // last 20 s of a period: error back down
+constexpr long kSteps = 10000000;    // the 10^7, whatever it costs
+constexpr long kLoadPeriod = 1000;   // steps between load changes (100 s)
+constexpr long kReturnWindow = 200;  // last 20 s of a period: error back down
 constexpr long kDeciles = 10;
 // Load cycle: nominal, 50 % heavier (as pentagon_disturbed.yaml), 20 % lighter.
-constexpr double kScale[3][6] = {{1.0, 1.0, 1.0, 1.0, 1.0, 1.0},
-                                 {1.5, 1.5, 1.0, 1.0, 1.0, 1.0},
-                                 {0.8, 0.8, 1.0, 1.0, 1.0, 1.0}};
+constexpr double kScale[3][6] = {
+    {1.0, 1.0, 1.0, 1.0, 1.0, 1.0}, {1.5, 1.5, 1.0, 1.0, 1.0, 1.0}, {0.8, 0.8, 1.0, 1.0, 1.0, 1.0}};
 
 // Bounds: above the worst values of development runs (the test prints
 // them), far below what a diverging or stuck loop gives.
-constexpr double kMaxError = 0.3;          // [m], any step after the first period
+constexpr double kMaxError = 0.3;  // [m], any step after the first period
 // RMS of the last 20 s of a period. Typical periods end near 10 mm; a few
 // periods on the heavy robot show a short burst of the angular channel
 // (g_hat_2 falls to g_min at a corner) that lifts this to about 70 mm.
-constexpr double kReturnedRms = 0.1;       // [m]
-constexpr double kBurstRms = 0.03;         // [m]: periods above it are counted
+constexpr double kReturnedRms = 0.1;  // [m]
+constexpr double kBurstRms = 0.03;    // [m]: periods above it are counted
 // At a pentagon corner x_ref jumps to the speed limit, so |e_i| reaches
 // about max_speed_i; S_i = e_i + lambda_i sum e_i T0 adds the integral.
-constexpr double kMaxSurface = 3.0;        // [m/s, rad/s]
-constexpr double kMaxIntegral = 1.0;       // |sum e T0| [m, rad]
+constexpr double kMaxSurface = 3.0;          // [m/s, rad/s]
+constexpr double kMaxIntegral = 1.0;         // |sum e T0| [m, rad]
 constexpr double kSurfaceMeanDrift = 0.005;  // mean S_i, last tenth vs first
-constexpr double kRmsGrowth = 1.5;         // RMS error, last tenth vs first
+constexpr double kRmsGrowth = 1.5;           // RMS error, last tenth vs first
 
 double norm(const double* w, int n) {
   double s = 0.0;
@@ -51,8 +50,7 @@ double norm(const double* w, int n) {
 // The plant has room for 16 scheduled load changes; a periodic change over
 // 10^7 steps sets the current theta directly, as its own schedule would.
 void set_load(nasmc_plant* p, const double scale[6]) {
-  for (int j = 0; j < 6; ++j)
-    p->theta_now.theta[j] = p->settings.theta.theta[j] * scale[j];
+  for (int j = 0; j < 6; ++j) p->theta_now.theta[j] = p->settings.theta.theta[j] * scale[j];
   p->kappa_now = nasmc_kappa_from_theta(&p->theta_now, p->settings.t0);
 }
 
@@ -135,8 +133,8 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
       g_hi = std::max(g_hi, c.state.w_g[i]);
       if (!(nf <= s.bound_f * (1 + 1e-12)) || !(nd <= s.bound_delta * (1 + 1e-12)) ||
           !(c.state.w_g[i] >= s.g_min && c.state.w_g[i] <= s.g_max)) {
-        ADD_FAILURE() << "step " << k << ": weights left chi_W: ||w_f|| " << nf
-                      << ", ||w_delta|| " << nd << ", g_hat " << c.state.w_g[i];
+        ADD_FAILURE() << "step " << k << ": weights left chi_W: ||w_f|| " << nf << ", ||w_delta|| "
+                      << nd << ", g_hat " << c.state.w_g[i];
         return;
       }
       worst_sum = std::max(worst_sum, std::fabs(c.state.e_sum[i]));
@@ -154,8 +152,7 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
       }
     }
 
-    const double error =
-        std::hypot(in.ref[0][0] - plant.point[0], in.ref[0][1] - plant.point[1]);
+    const double error = std::hypot(in.ref[0][0] - plant.point[0], in.ref[0][1] - plant.point[1]);
     if (k >= kLoadPeriod) {
       if (error > worst_error || !std::isfinite(error)) {
         worst_error = error;
@@ -177,26 +174,30 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
 
   std::printf("soak: %ld steps in %.1f s (%.0f ns/step incl. plant)\n", kSteps, seconds,
               1e9 * seconds / kSteps);
-  std::printf("soak: worst ||W_f,i|| %.4f (bound %.1f), ||W_delta,i|| %.4f (bound %.1f), "
-              "g_hat in [%.4f, %.4f] (set [%.2f, %.2f])\n",
-              worst_wf, s.bound_f, worst_wd, s.bound_delta, g_lo, g_hi, s.g_min, s.g_max);
-  std::printf("soak: worst position error after 100 s %.1f mm at step %ld; worst RMS "
-              "error in the last 20 s of a load period %.1f mm (period %ld)\n",
-              1e3 * worst_error, worst_error_step, 1e3 * worst_returned,
-              worst_returned_period);
-  std::printf("soak: %ld of %ld load periods end with an RMS error above %.0f mm\n",
-              burst_periods, kSteps / kLoadPeriod - 1, 1e3 * kBurstRms);
-  std::printf("soak: worst |S_i| %.4f, worst |sum e T0| %.4f, non-finite commands %ld, "
-              "rejected inputs %ld\n",
-              worst_s, worst_sum, nonfinite, rejected);
-  std::printf("soak: least squares covariance: largest trace %.1f (cap %.1f), smallest "
-              "diagonal entry %.3g, asymmetric entries %ld\n",
-              worst_trace, s.rls_max_trace, min_cov_diag, asymmetric);
+  std::printf(
+      "soak: worst ||W_f,i|| %.4f (bound %.1f), ||W_delta,i|| %.4f (bound %.1f), "
+      "g_hat in [%.4f, %.4f] (set [%.2f, %.2f])\n",
+      worst_wf, s.bound_f, worst_wd, s.bound_delta, g_lo, g_hi, s.g_min, s.g_max);
+  std::printf(
+      "soak: worst position error after 100 s %.1f mm at step %ld; worst RMS "
+      "error in the last 20 s of a load period %.1f mm (period %ld)\n",
+      1e3 * worst_error, worst_error_step, 1e3 * worst_returned, worst_returned_period);
+  std::printf("soak: %ld of %ld load periods end with an RMS error above %.0f mm\n", burst_periods,
+              kSteps / kLoadPeriod - 1, 1e3 * kBurstRms);
+  std::printf(
+      "soak: worst |S_i| %.4f, worst |sum e T0| %.4f, non-finite commands %ld, "
+      "rejected inputs %ld\n",
+      worst_s, worst_sum, nonfinite, rejected);
+  std::printf(
+      "soak: least squares covariance: largest trace %.1f (cap %.1f), smallest "
+      "diagonal entry %.3g, asymmetric entries %ld\n",
+      worst_trace, s.rls_max_trace, min_cov_diag, asymmetric);
   for (long t = 0; t < kDeciles; ++t)
-    std::printf("soak: tenth %ld: RMS error %.1f mm, mean S (%+.2e, %+.2e), max |S| "
-                "(%.3f, %.3f), max ||W_f,i|| %.3f, max ||W_delta,i|| %.3f\n",
-                t, 1e3 * dec[t].rms(), dec[t].mean_s(0), dec[t].mean_s(1),
-                dec[t].max_abs_s[0], dec[t].max_abs_s[1], dec[t].max_wf, dec[t].max_wd);
+    std::printf(
+        "soak: tenth %ld: RMS error %.1f mm, mean S (%+.2e, %+.2e), max |S| "
+        "(%.3f, %.3f), max ||W_f,i|| %.3f, max ||W_delta,i|| %.3f\n",
+        t, 1e3 * dec[t].rms(), dec[t].mean_s(0), dec[t].mean_s(1), dec[t].max_abs_s[0],
+        dec[t].max_abs_s[1], dec[t].max_wf, dec[t].max_wd);
   RecordProperty("seconds", std::to_string(seconds));
   RecordProperty("worst_error_mm", std::to_string(1e3 * worst_error));
   RecordProperty("worst_returned_rms_mm", std::to_string(1e3 * worst_returned));
@@ -217,8 +218,7 @@ TEST(Soak, TenMillionStepsStayBoundedThroughLoadChanges) {
   const Decile& first = dec[0];
   const Decile& last = dec[kDeciles - 1];
   for (int i = 0; i < 2; ++i)
-    EXPECT_LE(std::fabs(last.mean_s(i) - first.mean_s(i)), kSurfaceMeanDrift)
-        << "channel " << i;
+    EXPECT_LE(std::fabs(last.mean_s(i) - first.mean_s(i)), kSurfaceMeanDrift) << "channel " << i;
   EXPECT_LE(last.rms(), kRmsGrowth * first.rms());
 }
 

@@ -137,8 +137,7 @@ TEST(SweepDraw, WrittenScenarioLoadsAndRerunsExactly) {
     const std::string path = write_temp(nasmc::scenario_to_yaml(drawn, c.summary));
     const nasmc::Scenario loaded = nasmc::load_scenario(path);
     std::remove(path.c_str());
-    EXPECT_EQ(nasmc::scenario_to_yaml(loaded, ""), nasmc::scenario_to_yaml(drawn, ""))
-        << c.summary;
+    EXPECT_EQ(nasmc::scenario_to_yaml(loaded, ""), nasmc::scenario_to_yaml(drawn, "")) << c.summary;
     const nasmc::SweepRun a = nasmc::run_sweep(drawn, NASMC_NASMC);
     const nasmc::SweepRun b = nasmc::run_sweep(loaded, NASMC_NASMC);
     EXPECT_EQ(a.metrics.rms_position_error_after_settle_m,
@@ -254,8 +253,8 @@ TEST(ReachBound, NoCommandWithinTheFirmwareLimitsLeavesTheStraightFaster) {
           }
           nasmc_plant_step(&p, command);
         }
-        EXPECT_GE(worst_margin, -1e-12) << nasmc_robot_name(static_cast<nasmc_robot_id>(robot))
-                                        << " trial " << trial;
+        EXPECT_GE(worst_margin, -1e-12)
+            << nasmc_robot_name(static_cast<nasmc_robot_id>(robot)) << " trial " << trial;
       }
     }
   }
@@ -295,18 +294,19 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
     for (SweepMode mode : {SweepMode::kTold, SweepMode::kNotTold}) {
       const nasmc::SweepRun r = nasmc::run_sweep(nasmc::sweep_scenario(c, mode), NASMC_NASMC);
       const double limit = mode == SweepMode::kTold ? bound.told : bound.not_told;
-      std::printf("[ measured ] case %d %-10s %-8s rms %.1f mm (bound %.0f), within 20 mm "
-                  "%.0f %%, max %.1f mm, out of limit %ld, non-finite %ld\n",
-                  c.index, nasmc::sweep_class_name(c.klass), nasmc::sweep_mode_name(mode),
-                  1e3 * r.metrics.rms_position_error_after_settle_m, 1e3 * limit,
-                  100 * r.share_within, 1e3 * r.metrics.max_position_error_after_settle_m,
-                  r.rate_violations, r.metrics.nonfinite_outputs);
+      std::printf(
+          "[ measured ] case %d %-10s %-8s rms %.1f mm (bound %.0f), within 20 mm "
+          "%.0f %%, max %.1f mm, out of limit %ld, non-finite %ld\n",
+          c.index, nasmc::sweep_class_name(c.klass), nasmc::sweep_mode_name(mode),
+          1e3 * r.metrics.rms_position_error_after_settle_m, 1e3 * limit, 100 * r.share_within,
+          1e3 * r.metrics.max_position_error_after_settle_m, r.rate_violations,
+          r.metrics.nonfinite_outputs);
       SCOPED_TRACE(std::string(nasmc::sweep_mode_name(mode)) + ": " + c.summary);
       EXPECT_EQ(r.metrics.nonfinite_outputs, 0);
       EXPECT_EQ(r.metrics.limit_violations, 0);
-      EXPECT_EQ(r.rate_violations, 0) << "first at step " << r.first_violation_step
-                                      << ", status " << r.first_violation_status
-                                      << ", largest excess " << r.worst_violation;
+      EXPECT_EQ(r.rate_violations, 0)
+          << "first at step " << r.first_violation_step << ", status " << r.first_violation_status
+          << ", largest excess " << r.worst_violation;
       EXPECT_LT(r.metrics.rms_position_error_after_settle_m, limit);
     }
   }

@@ -90,9 +90,9 @@ std::string json(const Summary& s) {
 struct Path {
   std::vector<int64_t> published_ns;  // by odometry index; -1: not sent yet
   std::vector<char> answered;
-  std::vector<double> latency_us;     // measured samples only
-  uint64_t unmatched = 0;  // after the warm-up: a reply that no odometry explains
-  uint64_t duplicate = 0;  // a second reply to the same odometry
+  std::vector<double> latency_us;  // measured samples only
+  uint64_t unmatched = 0;          // after the warm-up: a reply that no odometry explains
+  uint64_t duplicate = 0;          // a second reply to the same odometry
   uint64_t warmup_replies = 0;
   int64_t last_sent = -1;
 };
@@ -123,8 +123,7 @@ std::atomic<bool> collecting_arrivals{false};
 int64_t index_of_stamp(int64_t stamp_ns, const Path& p) {
   const int64_t offset = stamp_ns - stamp0_ns;
   const int64_t k = (offset + period_ns / 2) / period_ns;
-  if (offset < -period_ns / 2 || k >= static_cast<int64_t>(p.published_ns.size()))
-    return -1;
+  if (offset < -period_ns / 2 || k >= static_cast<int64_t>(p.published_ns.size())) return -1;
   return k;
 }
 
@@ -140,15 +139,13 @@ void answer(Path* p, int64_t k, int64_t received_ns) {
   p->answered[k] = 1;
   if (k >= measure_from)
     p->latency_us.push_back(1e-3 * static_cast<double>(received_ns - p->published_ns[k]));
-  else
-    ++p->warmup_replies;
+  else ++p->warmup_replies;
 }
 
 // A relay echoes the odometry stamp in angular.x (s) and angular.y (ns).
 bool echoed_stamp(const geometry_msgs::Twist& t, int64_t* stamp_ns) {
   if (t.angular.x <= 0) return false;
-  *stamp_ns = static_cast<int64_t>(t.angular.x) * 1000000000 +
-              static_cast<int64_t>(t.angular.y);
+  *stamp_ns = static_cast<int64_t>(t.angular.x) * 1000000000 + static_cast<int64_t>(t.angular.y);
   return true;
 }
 
@@ -183,10 +180,9 @@ void on_ctrl_state(const nasmc::ControllerState::ConstPtr& msg) {
   if (msg->mode != nasmc::ControllerState::MODE_RUNNING) return;
   // state.u is the command sent in that step, the same doubles as the Twist.
   auto it = ctrl_pending.begin();
-  while (it != ctrl_pending.end() && !(it->u[0] == msg->u[0] && it->u[1] == msg->u[1]))
-    ++it;
-  const int64_t stamp = static_cast<int64_t>(msg->header.stamp.toNSec()) -
-                        std::llround(1e9 * msg->odometry_age);
+  while (it != ctrl_pending.end() && !(it->u[0] == msg->u[0] && it->u[1] == msg->u[1])) ++it;
+  const int64_t stamp =
+      static_cast<int64_t>(msg->header.stamp.toNSec()) - std::llround(1e9 * msg->odometry_age);
   if (it == ctrl_pending.end()) {
     state_pending.push_back({{msg->u[0], msg->u[1]}, stamp});
     if (state_pending.size() > 1000) state_pending.pop_front();
@@ -201,10 +197,8 @@ void on_relay_cmd(const geometry_msgs::Twist::ConstPtr& msg) {
   const int64_t now = steady_ns();
   std::lock_guard<std::mutex> lock(mutex);
   int64_t stamp;
-  if (echoed_stamp(*msg, &stamp))
-    answer(&relay, index_of_stamp(stamp, relay), now);
-  else if (relay.last_sent >= measure_from)
-    ++relay.unmatched;
+  if (echoed_stamp(*msg, &stamp)) answer(&relay, index_of_stamp(stamp, relay), now);
+  else if (relay.last_sent >= measure_from) ++relay.unmatched;
 }
 
 nav_msgs::Odometry odometry_of(const nasmc_odometry& o, int64_t stamp_ns) {
@@ -357,8 +351,7 @@ int main(int argc, char** argv) {
     // The two paths half a period apart, so that they never compete for the
     // CPU; which goes first is a setting, to show the slot does not matter.
     const int64_t slot = start + k * period_ns;
-    const bool relay_first =
-        order == "relay_first" || (order == "alternate" && k % 2 == 1);
+    const bool relay_first = order == "relay_first" || (order == "alternate" && k % 2 == 1);
     if (!latency_mode) {
       send_ctrl(slot);
     } else if (relay_first) {
@@ -379,8 +372,9 @@ int main(int argc, char** argv) {
     ROS_FATAL("cannot write %s", out.c_str());
     return 4;
   }
-  std::fprintf(f, "{\n  \"mode\": \"%s\",\n  \"rate_hz\": %.6g,\n  \"sent\": %lld,\n"
-                  "  \"warmup\": %d,\n  \"order\": \"%s\",\n",
+  std::fprintf(f,
+               "{\n  \"mode\": \"%s\",\n  \"rate_hz\": %.6g,\n  \"sent\": %lld,\n"
+               "  \"warmup\": %d,\n  \"order\": \"%s\",\n",
                mode.c_str(), rate, static_cast<long long>(sent), warmup, order.c_str());
   if (latency_mode) {
     auto path_json = [&](const char* name, const Path& p, bool last) {
@@ -409,8 +403,9 @@ int main(int argc, char** argv) {
       period_us.push_back(d);
       deviation_us.push_back(std::fabs(d - 1e6 * expected_period));
     }
-    std::fprintf(f, "  \"expected_period_s\": %.6g,\n  \"period\": %s,\n"
-                    "  \"abs_deviation\": %s\n",
+    std::fprintf(f,
+                 "  \"expected_period_s\": %.6g,\n  \"period\": %s,\n"
+                 "  \"abs_deviation\": %s\n",
                  expected_period, json(summarise(period_us)).c_str(),
                  json(summarise(deviation_us)).c_str());
   }

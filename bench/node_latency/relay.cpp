@@ -25,8 +25,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "latency_relay");
   ros::NodeHandle nh;
   cmd_pub = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
-  ros::Subscriber sub = nh.subscribe("odom", 20, on_odometry,
-                                     ros::TransportHints().tcpNoDelay());
+  ros::Subscriber sub = nh.subscribe("odom", 20, on_odometry, ros::TransportHints().tcpNoDelay());
   // nasmc_node's loop: the global queue, woken by each message.
   ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
   while (ros::ok()) queue->callAvailable(ros::WallDuration(0.01));

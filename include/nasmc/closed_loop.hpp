@@ -14,14 +14,14 @@ namespace nasmc {
 // Everything about one step, for CSV, telemetry and tests.
 struct StepRecord {
   long step;
-  double time;              // [s]
-  nasmc_input input;        // what the controller saw (odometry, refs)
-  nasmc_output output;      // what it computed
+  double time;                         // [s]
+  nasmc_input input;                   // what the controller saw (odometry, refs)
+  nasmc_output output;                 // what it computed
   const nasmc_controller* controller;  // state after the step
-  double true_point[3];     // true control point pose [m, m, rad]
-  double true_speed[2];     // true x(k)
-  double position_error;    // ||r_ref(k) - r(k)|| on the true pose [m]
-  double step_time_s;       // wall time of nasmc_controller_step [s]
+  double true_point[3];                // true control point pose [m, m, rad]
+  double true_speed[2];                // true x(k)
+  double position_error;               // ||r_ref(k) - r(k)|| on the true pose [m]
+  double step_time_s;                  // wall time of nasmc_controller_step [s]
 };
 
 class StepObserver {
@@ -37,28 +37,26 @@ struct Metrics {
   double max_position_error_after_settle_m = 0;
   double final_position_error_m = 0;
   double iae_m_s = 0;
-  double control_total_variation = 0;  // sum_k |u1(k)-u1(k-1)| + |u2..|
-  double control_effort = 0;           // sum_k ||u(k)||^2 T0
-  double rms_speed_error = 0;          // ||e|| RMS after settle
+  double control_total_variation = 0;         // sum_k |u1(k)-u1(k-1)| + |u2..|
+  double control_effort = 0;                  // sum_k ||u(k)||^2 T0
+  double rms_speed_error = 0;                 // ||e|| RMS after settle
   double share_within_20mm_after_settle = 0;  // of the samples after settle
-  double max_reference_lag_s = 0;      // governor: the reference clock's lag
+  double max_reference_lag_s = 0;             // governor: the reference clock's lag
   long nonfinite_outputs = 0;
-  long limit_violations = 0;           // |u| beyond max_speed (+1e-9)
+  long limit_violations = 0;  // |u| beyond max_speed (+1e-9)
   long rejected_inputs = 0;
   long steps = 0;
 };
 
 // Runs the scenario with the settings (type included). The oracle is given
 // the plant's current theta at every step. observer may be null.
-Metrics run_closed_loop(const Scenario& scenario,
-                        const nasmc_settings& settings,
+Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings,
                         StepObserver* observer);
 
 // Controller settings for a scenario: config/nasmc.yaml (or config_path),
 // the scenario's `controller:` overrides, T0 and a from the scenario, the
 // given type. Throws ConfigError.
-nasmc_settings settings_for_scenario(const Scenario& scenario,
-                                     const std::string& config_path,
+nasmc_settings settings_for_scenario(const Scenario& scenario, const std::string& config_path,
                                      nasmc_controller_type type);
 
 }  // namespace nasmc

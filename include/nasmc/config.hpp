@@ -39,21 +39,18 @@ const std::vector<SettingInfo>& controller_setting_keys();
 void set_controller_setting(nasmc_settings* s, const std::string& key,
                             const std::vector<double>& values);
 // Reads one numeric setting back (for logging and dynamic_reconfigure).
-std::vector<double> get_controller_setting(const nasmc_settings& s,
-                                           const std::string& key);
+std::vector<double> get_controller_setting(const nasmc_settings& s, const std::string& key);
 
 // Non-numeric settings go through this one: "controller" (a
 // nasmc_controller_type_name), "adaptation.f_structure" ("increment" |
 // "plain" | "relative"), "adaptation.signal" ("surface" | "prediction"),
 // "adaptation.law" ("rls" | "gradient"), and "nominal.robot",
 // "oracle.robot", "adaptive.robot" (a nasmc_robot_name).
-void set_controller_word(nasmc_settings* s, const std::string& key,
-                         const std::string& value);
+void set_controller_word(nasmc_settings* s, const std::string& key, const std::string& value);
 
 // Applies a YAML mapping (the whole of config/nasmc.yaml, or a scenario's
 // `controller:` section) on top of *s. `where` names the source in errors.
-void apply_controller_yaml(const YAML::Node& node, nasmc_settings* s,
-                           const std::string& where);
+void apply_controller_yaml(const YAML::Node& node, nasmc_settings* s, const std::string& where);
 
 // Defaults, then the file; validates. Throws ConfigError.
 nasmc_settings load_controller_settings(const std::string& path);
@@ -66,8 +63,7 @@ std::vector<double> yaml_numbers(const YAML::Node& node, const std::string& key,
                                  const std::string& where);
 // The text of a scalar node (a key or a value); ConfigError naming `key`
 // when it is a list, a mapping or missing.
-std::string yaml_word(const YAML::Node& node, const std::string& key,
-                      const std::string& where);
+std::string yaml_word(const YAML::Node& node, const std::string& key, const std::string& where);
 // theta of an identified robot by its nasmc_robot_name; nullptr if unknown.
 const nasmc_theta* theta_by_robot_name(const std::string& name);
 
@@ -78,13 +74,13 @@ std::string default_config_dir();
 struct Scenario {
   std::string name;  // file stem
   std::string path;
-  double duration = 150.0;    // [s]
-  double sample_time = 0.1;   // [s]
+  double duration = 150.0;   // [s]
+  double sample_time = 0.1;  // [s]
   unsigned long long seed = 1;
   double settle_time = 50.0;  // metrics.settle_time [s]
   nasmc_plant_settings plant{};
   nasmc_trajectory trajectory{};
-  YAML::Node controller;      // optional overrides of config/nasmc.yaml
+  YAML::Node controller;  // optional overrides of config/nasmc.yaml
 };
 
 // Parses and validates a scenario; unknown keys and bad values throw
@@ -96,8 +92,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& where);
 // the node's parameters. Keys of other types are ignored here (the node
 // merges its defaults with a launch argument's type); scenarios refuse them
 // with check_trajectory_keys.
-nasmc_trajectory parse_trajectory(const YAML::Node& node,
-                                  const std::string& where);
+nasmc_trajectory parse_trajectory(const YAML::Node& node, const std::string& where);
 
 // Refuses, like a misspelt key, a trajectory key that the mapping's type
 // does not use (`center` on a square, `radius` on a pentagon, both `speed`
@@ -111,14 +106,12 @@ void check_trajectory_keys(const YAML::Node& node, const std::string& where);
 // heading rate of a circle or lemniscate above max_speed[1]. Polygon
 // corners turn in no time at any speed and are not counted. The message
 // names the value and the limit.
-std::string trajectory_speed_problem(const nasmc_trajectory& trajectory,
-                                     const double max_speed[2]);
+std::string trajectory_speed_problem(const nasmc_trajectory& trajectory, const double max_speed[2]);
 
 // The scenario as YAML that load_scenario reads back to the same numbers
 // (shortest decimal that parses back exactly); `description` goes in as
 // the description. Robots known by name are written by name.
-std::string scenario_to_yaml(const Scenario& scenario,
-                             const std::string& description);
+std::string scenario_to_yaml(const Scenario& scenario, const std::string& description);
 
 }  // namespace nasmc
 

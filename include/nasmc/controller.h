@@ -34,7 +34,7 @@
 extern "C" {
 #endif
 
-#define NASMC_NEURONS 5   /* m of (17)-(19) */
+#define NASMC_NEURONS 5    /* m of (17)-(19) */
 #define NASMC_RBF_INPUTS 8 /* dimension of x_bar and S_bar (14) */
 #define NASMC_ERROR_MESSAGE_LEN 192
 /* Input plausibility: |speed_i| beyond this many max_speed_i, or a pose or
@@ -83,27 +83,27 @@ typedef enum {
 
 typedef enum {
     NASMC_OK = 0,
-    NASMC_ERR_NULL,          /* a NULL pointer argument */
+    NASMC_ERR_NULL,           /* a NULL pointer argument */
     NASMC_ERR_INVALID_SETTING /* a setting out of range; message names it */
 } nasmc_error;
 
 /* Status bits of nasmc_output.status: outcomes, not errors. */
 enum {
-    NASMC_STATUS_INPUT_REJECTED = 1u << 0, /* non-finite or implausible
-                                              input: u = 0 */
-    NASMC_STATUS_SPEED_LIMITED = 1u << 1,  /* |u| clipped to max_speed */
-    NASMC_STATUS_ACCEL_LIMITED = 1u << 2,  /* du clipped to max_accel T0 */
+    NASMC_STATUS_INPUT_REJECTED = 1u << 0,    /* non-finite or implausible
+                                                 input: u = 0 */
+    NASMC_STATUS_SPEED_LIMITED = 1u << 1,     /* |u| clipped to max_speed */
+    NASMC_STATUS_ACCEL_LIMITED = 1u << 2,     /* du clipped to max_accel T0 */
     NASMC_STATUS_WEIGHTS_PROJECTED = 1u << 3, /* a weight hit chi_W */
-    NASMC_STATUS_G_CLAMPED = 1u << 4,      /* g_hat held in [g_min, g_max] */
+    NASMC_STATUS_G_CLAMPED = 1u << 4,         /* g_hat held in [g_min, g_max] */
     NASMC_STATUS_ADAPTATION_FROZEN = 1u << 5, /* no weight update this step */
-    NASMC_STATUS_REF_LIMITED = 1u << 6,    /* x_ref clipped to max_speed */
-    NASMC_STATUS_OUTPUT_GUARDED = 1u << 7, /* the law gave a non-finite
-                                              command: a stop was sent */
-    NASMC_STATUS_LIMIT_OBSERVED = 1u << 8, /* the robot accelerates more
-                                              slowly than max_accel: the
-                                              limit in effect was lowered */
-    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9 /* the reference clock runs
-                                              slow or catches up */
+    NASMC_STATUS_REF_LIMITED = 1u << 6,       /* x_ref clipped to max_speed */
+    NASMC_STATUS_OUTPUT_GUARDED = 1u << 7,    /* the law gave a non-finite
+                                                 command: a stop was sent */
+    NASMC_STATUS_LIMIT_OBSERVED = 1u << 8,    /* the robot accelerates more
+                                                 slowly than max_accel: the
+                                                 limit in effect was lowered */
+    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9    /* the reference clock runs
+                                                 slow or catches up */
 };
 #define NASMC_STATUS_BIT_COUNT 10
 
@@ -117,8 +117,8 @@ typedef struct {
 
 typedef struct {
     nasmc_controller_type type;
-    double t0; /* T0 [s] */
-    double a;  /* control point offset [m] */
+    double t0;                        /* T0 [s] */
+    double a;                         /* control point offset [m] */
     nasmc_kinematic_params kinematic; /* t0 and a are copied in by init */
     /* Accelerations the kinematic gains are meant for: below them (the
      * limit in effect is lower), gain and saturation scale down with the
@@ -136,8 +136,8 @@ typedef struct {
      * NASMC_DELAY_AUTO to estimate it from the lag between commands and
      * measured speeds. */
     int delay_steps;
-    int detect_limits;   /* nonzero: lower max_accel in effect when the
-                            robot is seen accelerating more slowly */
+    int detect_limits;      /* nonzero: lower max_accel in effect when the
+                               robot is seen accelerating more slowly */
     double detect_floor[2]; /* the detector never lowers the limit in
                                effect below this [m/s^2, rad/s^2] (nor
                                below 0.3 max_accel) */
@@ -145,25 +145,25 @@ typedef struct {
     /* Reference governor: the caller advances the reference's clock by
      * out.reference_rate T0 per sample. */
     int governor_enabled;
-    double governor_min_rate;  /* slowest clock rate, (0, 1] */
-    double governor_max_rate;  /* catch-up rate, >= 1 */
-    double governor_max_lag;   /* bound on the clock's lag [s], > 0 */
+    double governor_min_rate; /* slowest clock rate, (0, 1] */
+    double governor_max_rate; /* catch-up rate, >= 1 */
+    double governor_max_lag;  /* bound on the clock's lag [s], > 0 */
 
     /* Sliding surface and reaching law, (6)-(16). */
-    double lambda[2]; /* lambda_i of (6) [1/s], lambda T0 <= 1 */
-    double alpha[2];  /* alpha_i of A in (11) [1/s], 0 < alpha T0 <= 1: the
-                         paper asks |alpha_i| <= 1, the discrete law needs
-                         alpha T0 <= 1 */
-    double eta[2];    /* eta_i of (11) [m/s^2, rad/s^2] */
+    double lambda[2];         /* lambda_i of (6) [1/s], lambda T0 <= 1 */
+    double alpha[2];          /* alpha_i of A in (11) [1/s], 0 < alpha T0 <= 1: the
+                                 paper asks |alpha_i| <= 1, the discrete law needs
+                                 alpha T0 <= 1 */
+    double eta[2];            /* eta_i of (11) [m/s^2, rad/s^2] */
     double boundary_layer[2]; /* 0: sign(S) as in the paper; > 0: S/phi
                                  saturated at 1 inside |S| < phi */
 
     /* Robust term (46). */
     int robust_enabled;
-    double robust_alpha0;  /* alpha_0 [m/s or rad/s], >= 0 */
-    double robust_gain;    /* kappa_Delta in (0, 1]: Delta_i scaled by it;
-                              1 = (46) as printed */
-    double robust_max[2];  /* cap on Delta_i, > 0 */
+    double robust_alpha0; /* alpha_0 [m/s or rad/s], >= 0 */
+    double robust_gain;   /* kappa_Delta in (0, 1]: Delta_i scaled by it;
+                             1 = (46) as printed */
+    double robust_max[2]; /* cap on Delta_i, > 0 */
 
     /* Neural approximators (14)-(19) and adaptation (28)-(30). */
     nasmc_f_structure f_structure;
@@ -173,22 +173,22 @@ typedef struct {
     nasmc_rbf rbf_delta; /* psi over S_bar */
     /* gamma_1 [-], gamma_2 [(m/s)^-2, (rad/s)^-2], gamma_3 [-]; >= 0 */
     double gamma_f, gamma_g, gamma_delta;
-    double bound_f, bound_delta;          /* sigma_f, sigma_delta, > 0 */
-    double g_min, g_max;                  /* 0 < g_min < g_max */
-    double g_init[2];                     /* g_hat(0), in [g_min, g_max] */
+    double bound_f, bound_delta;   /* sigma_f, sigma_delta, > 0 */
+    double g_min, g_max;           /* 0 < g_min < g_max */
+    double g_init[2];              /* g_hat(0), in [g_min, g_max] */
     double rls_forgetting;         /* forgetting factor mu, in [0.5, 1] (not
                                       in the paper: doc/design.md, step 4) */
     double rls_initial_covariance; /* P_i(0) = p0 I, > 0 */
     double rls_max_trace;          /* trace(P_i) capped here, > 0 */
     double leakage;                /* sigma in [0, 0.1]: W_f, W_delta *= 1 - sigma
                                       after each update */
-    double weight_init_std;               /* random W_f, W_delta at start */
-    uint64_t seed;                        /* seed of that initialisation:
-                                             rng = seed, then w_f[0][0..m-1],
-                                             w_f[1][..], w_delta[0][..],
-                                             w_delta[1][..] each =
-                                             weight_init_std *
-                                             nasmc_rng_normal(&rng) */
+    double weight_init_std;        /* random W_f, W_delta at start */
+    uint64_t seed;                 /* seed of that initialisation:
+                                      rng = seed, then w_f[0][0..m-1],
+                                      w_f[1][..], w_delta[0][..],
+                                      w_delta[1][..] each =
+                                      weight_init_std *
+                                      nasmc_rng_normal(&rng) */
 
     /* PID baseline: u = x_ref + kp e_p + ki sum e_p T0 + kd de_p/T0,
      * e_p = x_ref - x. */
@@ -203,9 +203,9 @@ typedef struct {
 
     /* Adaptive compensator (Martins et al. 2008). */
     nasmc_theta adaptive_theta_init;
-    double adaptive_k[2];       /* K of sigma = dv_c/dt + K (v_c - v) */
-    double adaptive_gamma[6];   /* Gamma_a diagonal */
-    double adaptive_leak[6];    /* L diagonal (sigma-modification) */
+    double adaptive_k[2];     /* K of sigma = dv_c/dt + K (v_c - v) */
+    double adaptive_gamma[6]; /* Gamma_a diagonal */
+    double adaptive_leak[6];  /* L diagonal (sigma-modification) */
 } nasmc_settings;
 
 /* Samples over which the limit detector averages accelerations. */
@@ -218,19 +218,19 @@ typedef struct {
  * v(k-1) at the limit in effect and clipped to max_speed. */
 typedef struct {
     double sent[NASMC_MAX_DELAY_STEPS + 1][2]; /* u(k-1-j) as sent */
-    double applied[2];     /* v(k-1) */
-    double accel_limit[2]; /* limit in effect [m/s^2, rad/s^2] */
-    int delay;             /* d in effect */
-    int quiet[2];          /* samples before a channel may learn again */
-    int resync;            /* next step: v(k-1) := measured speed */
+    double applied[2];                         /* v(k-1) */
+    double accel_limit[2];                     /* limit in effect [m/s^2, rad/s^2] */
+    int delay;                                 /* d in effect */
+    int quiet[2];                              /* samples before a channel may learn again */
+    int resync;                                /* next step: v(k-1) := measured speed */
     /* limit detector */
     double x_hist[NASMC_DETECT_WINDOW + 2][2]; /* x(k-j) */
     double v_hist[NASMC_DETECT_WINDOW + 1][2]; /* v(k-1-j) */
     int hist_count;
-    int mismatch_run[2];   /* samples the robot lagged the model in a row */
-    int lagging_now[2];    /* it lags in this sample: learn nothing from it */
-    int keepup_run[2];     /* samples the robot kept up at the limit */
-    double run_peak[2];    /* fastest averaged acceleration in the run */
+    int mismatch_run[2]; /* samples the robot lagged the model in a row */
+    int lagging_now[2];  /* it lags in this sample: learn nothing from it */
+    int keepup_run[2];   /* samples the robot kept up at the limit */
+    double run_peak[2];  /* fastest averaged acceleration in the run */
     /* delay estimator: for each candidate delay j, the firmware model's
      * v(k-1) under j and a one-parameter lag model dx = b (v - x) */
     double cand_applied[NASMC_MAX_DELAY_STEPS + 1][2];
@@ -245,17 +245,17 @@ typedef struct {
     double w_f[2][NASMC_NEURONS];
     double w_g[2];
     double w_delta[2][NASMC_NEURONS];
-    double e_sum[2];   /* sum_{i<k} e(i) T0 of (6); PID: of e_p = -e */
-    double x_prev[2];  /* x(k-1) */
-    double u_prev[2];  /* u(k-1), as sent */
-    double s_prev[2];  /* S(k-1) */
-    double x_pred[2];  /* x_hat(k) predicted at k-1 with the applied v(k-1) */
-    double x_ref_next_prev[2]; /* x_ref(k+1) of step k-1: RBF input of
-                                  the rollout across the delay */
-    double phi_prev[NASMC_NEURONS];   /* phi(x_bar(k-1)) */
-    double psi_prev[NASMC_NEURONS];   /* psi(S_bar(k-1)) */
-    double e_p_prev[2];               /* PID: previous speed error */
-    double theta_hat[6];              /* adaptive: theta estimate */
+    double e_sum[2];                /* sum_{i<k} e(i) T0 of (6); PID: of e_p = -e */
+    double x_prev[2];               /* x(k-1) */
+    double u_prev[2];               /* u(k-1), as sent */
+    double s_prev[2];               /* S(k-1) */
+    double x_pred[2];               /* x_hat(k) predicted at k-1 with the applied v(k-1) */
+    double x_ref_next_prev[2];      /* x_ref(k+1) of step k-1: RBF input of
+                                       the rollout across the delay */
+    double phi_prev[NASMC_NEURONS]; /* phi(x_bar(k-1)) */
+    double psi_prev[NASMC_NEURONS]; /* psi(S_bar(k-1)) */
+    double e_p_prev[2];             /* PID: previous speed error */
+    double theta_hat[6];            /* adaptive: theta estimate */
     /* RLS covariance P_i of [W_fi, g_hat_i], symmetric */
     double rls_cov[2][NASMC_RLS_PARAMS][NASMC_RLS_PARAMS];
     int clipped_prev[2]; /* u(k-1) was clipped on that channel */
@@ -271,8 +271,8 @@ typedef struct {
 /* Constants init() derives from the settings, so that step() divides by
  * nothing it could have divided by once. */
 typedef struct {
-    double rho[2]; /* lambda T0 - 1 (7) */
-    double inv_forgetting; /* 1 / rls_forgetting */
+    double rho[2];                         /* lambda T0 - 1 (7) */
+    double inv_forgetting;                 /* 1 / rls_forgetting */
     double inv_scale[2][NASMC_RBF_INPUTS]; /* 1/scale of phi, psi */
     double inv_width2[2][NASMC_NEURONS];   /* 1/sigma^2 of phi, psi */
 } nasmc_cache;
@@ -284,8 +284,8 @@ typedef struct {
 } nasmc_controller;
 
 typedef struct {
-    double pose[3];      /* base (axle midpoint) [x, y, psi] from odometry */
-    double speed[2];     /* measured x(k) [m/s, rad/s] */
+    double pose[3];  /* base (axle midpoint) [x, y, psi] from odometry */
+    double speed[2]; /* measured x(k) [m/s, rad/s] */
     /* control point reference r_ref(k), r_ref(k+1), ...: ref_count samples
      * (3 when 0); with a delay of d the step reads up to r_ref(k+d+2) and
      * extrapolates along the last given segment beyond ref_count */
@@ -295,12 +295,12 @@ typedef struct {
 } nasmc_input;
 
 typedef struct {
-    double u[2];           /* command to send [m/s, rad/s] */
-    double x_ref[2];       /* x_ref(k) */
-    double x_ref_next[2];  /* x_ref(k+1) */
-    double e[2];           /* e(k) = x - x_ref */
-    double s[2];           /* S(k) */
-    double pose_error[2];  /* r~(k) = r_ref(k) - r(k) [m] */
+    double u[2];          /* command to send [m/s, rad/s] */
+    double x_ref[2];      /* x_ref(k) */
+    double x_ref_next[2]; /* x_ref(k+1) */
+    double e[2];          /* e(k) = x - x_ref */
+    double s[2];          /* S(k) */
+    double pose_error[2]; /* r~(k) = r_ref(k) - r(k) [m] */
     double f_hat[2], g_hat[2], delta_hat[2];
     double u_delta[2];     /* robust term inside (16), before 1/g_hat */
     double surface_energy; /* 0.5 sum S_i^2: the S part of (31) */
@@ -325,13 +325,11 @@ void nasmc_settings_default(nasmc_settings *s);
 
 /** @brief Checks every setting; on error fills info (if not NULL) with a
  * message naming the setting. */
-nasmc_error nasmc_settings_validate(const nasmc_settings *s,
-                                    nasmc_error_info *info);
+nasmc_error nasmc_settings_validate(const nasmc_settings *s, nasmc_error_info *info);
 
 /** @brief Validates and copies the settings, derives the cache, then
  * nasmc_controller_reset(). */
-nasmc_error nasmc_controller_init(nasmc_controller *c,
-                                  const nasmc_settings *s,
+nasmc_error nasmc_controller_init(nasmc_controller *c, const nasmc_settings *s,
                                   nasmc_error_info *info);
 
 /** @brief Clears the state: weights to their seeded initial values,
@@ -344,8 +342,7 @@ void nasmc_controller_reset(nasmc_controller *c);
  * regressor memories untouched; the zero is remembered for the rate limit
  * and the next step takes no weight update. A NULL c or in gives the
  * same stop with NASMC_STATUS_INPUT_REJECTED; a NULL out does nothing. */
-void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in,
-                           nasmc_output *out);
+void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in, nasmc_output *out);
 
 /** @brief The robot was sent zero by someone else (a driver fault, a
  * stop, stale odometry): the next step rate-limits from zero and takes no
@@ -355,18 +352,15 @@ void nasmc_controller_notify_stopped(nasmc_controller *c);
 /** @brief New speed and acceleration limits (the driver's, read at run
  * time), as nasmc_controller_update_settings takes them; the observed
  * limit starts again from the new max_accel. */
-nasmc_error nasmc_controller_set_limits(nasmc_controller *c,
-                                        const double max_speed[2],
-                                        const double max_accel[2],
-                                        nasmc_error_info *info);
+nasmc_error nasmc_controller_set_limits(nasmc_controller *c, const double max_speed[2],
+                                        const double max_accel[2], nasmc_error_info *info);
 
 /** @brief New settings without a reset, validated like init.
  * The learned state (weights, integrals, memories, the firmware model) is
  * kept, the weights brought into the new chi_W, and the observed limit
  * starts again from max_accel when a limit or delay_steps changed. type
  * and t0 change only with init. */
-nasmc_error nasmc_controller_update_settings(nasmc_controller *c,
-                                             const nasmc_settings *s,
+nasmc_error nasmc_controller_update_settings(nasmc_controller *c, const nasmc_settings *s,
                                              nasmc_error_info *info);
 
 /** @brief Starts from given weights (trained in an earlier run).
@@ -374,15 +368,13 @@ nasmc_error nasmc_controller_update_settings(nasmc_controller *c,
  * unless neurons is NASMC_NEURONS, every weight is finite, g_hat lies in
  * [g_min, g_max] and each row within the projection bound of the
  * settings. */
-nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
-                                         const double *w_f, const double w_g[2],
-                                         const double *w_delta,
+nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons, const double *w_f,
+                                         const double w_g[2], const double *w_delta,
                                          nasmc_error_info *info);
 
 /** @brief Replaces the oracle's model (simulation: load changes); refused,
  * the old one kept, when theta would not pass nasmc_settings_validate. */
-nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c,
-                                              const nasmc_theta *theta,
+nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c, const nasmc_theta *theta,
                                               nasmc_error_info *info);
 
 /** @brief The input of one step: pose and speeds as measured, r_ref at
@@ -390,8 +382,7 @@ nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c,
  * time is the reference's clock [s] (t - reference_lag with the
  * governor), spacing its advance per sample (reference_rate T0). */
 void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[2],
-                      const nasmc_trajectory *trajectory, double time,
-                      double spacing);
+                      const nasmc_trajectory *trajectory, double time, double spacing);
 
 /** @brief Name of status bit i ("input_rejected" for 1 << 0, ...), as
  * the STATUS_ constants of the message and the telemetry spell it in
@@ -411,8 +402,7 @@ void nasmc_rbf_eval(const nasmc_rbf *rbf, const double in[NASMC_RBF_INPUTS],
 
 /** @brief IMC tuning of a PI on the nominal linearised channel
  * th_a dx/dt = -th_b x + u: kp = th_a / tau_c, ki = th_b / tau_c. */
-void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp,
-                        double *ki);
+void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp, double *ki);
 
 #ifdef __cplusplus
 }

@@ -31,9 +31,8 @@ typedef struct {
 /* Eq. (3). point = control point pose [rx, ry, psi] at k; ref_now and
  * ref_next = r_ref(k), r_ref(k+1) [m]. Writes x_ref [m/s, rad/s] and,
  * if pose_error is not NULL, r~(k) [m]. No limits applied here. */
-void nasmc_kinematic_control(const nasmc_kinematic_params *p,
-                             const double point[3], const double ref_now[2],
-                             const double ref_next[2], double x_ref[2],
+void nasmc_kinematic_control(const nasmc_kinematic_params *p, const double point[3],
+                             const double ref_now[2], const double ref_next[2], double x_ref[2],
                              double pose_error[2]);
 
 #ifdef __cplusplus

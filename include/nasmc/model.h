@@ -56,26 +56,21 @@ const char *nasmc_robot_name(nasmc_robot_id id);
 nasmc_kappa nasmc_kappa_from_theta(const nasmc_theta *theta, double t0);
 
 /* f(x) and diag(g) of eq. (4) for the given kappa. */
-void nasmc_dynamics_f(const nasmc_kappa *kappa, const double x[2],
-                      double f_out[2]);
+void nasmc_dynamics_f(const nasmc_kappa *kappa, const double x[2], double f_out[2]);
 void nasmc_dynamics_g(const nasmc_kappa *kappa, double g_out[2]);
 
 /* Eq. (2): x_next = f(x) + g u + delta_x (delta_x may be NULL). */
-void nasmc_dynamics_step(const nasmc_kappa *kappa, const double x[2],
-                         const double u[2], const double delta_x[2],
-                         double x_next[2]);
+void nasmc_dynamics_step(const nasmc_kappa *kappa, const double x[2], const double u[2],
+                         const double delta_x[2], double x_next[2]);
 
 /* Eq. (1): control point pose [rx, ry, psi] one sample ahead, driven by
  * speeds x over t0, plus slip delta_r = [dr1, dr2] (may be NULL). */
-void nasmc_kinematics_step(const double pose[3], const double x[2],
-                           double a, double t0, const double delta_r[2],
-                           double pose_next[3]);
+void nasmc_kinematics_step(const double pose[3], const double x[2], double a, double t0,
+                           const double delta_r[2], double pose_next[3]);
 
 /* Control point r = base + a [cos psi, sin psi] and back. */
-void nasmc_base_to_control_point(const double base[3], double a,
-                                 double point[3]);
-void nasmc_control_point_to_base(const double point[3], double a,
-                                 double base[3]);
+void nasmc_base_to_control_point(const double base[3], double a, double point[3]);
+void nasmc_control_point_to_base(const double point[3], double a, double base[3]);
 
 #ifdef __cplusplus
 }

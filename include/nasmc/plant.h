@@ -34,16 +34,16 @@ typedef struct {
 } nasmc_load_change;
 
 typedef struct {
-    nasmc_theta theta; /* the true robot */
-    double t0;         /* [s] */
-    double a;          /* [m] */
-    double initial_pose[3]; /* base [x, y, psi] */
-    double max_speed[2];    /* firmware clamp [m/s, rad/s], > 0 */
-    double max_accel[2];    /* firmware rate clamp, > 0 */
-    int delay_steps;        /* 0 .. NASMC_PLANT_MAX_DELAY */
-    double slip_std;        /* delta_r std per axis per sample [m] */
-    double speed_noise_std[2]; /* delta_x std per sample [m/s, rad/s] */
-    double speed_bias[2];      /* constant delta_x [m/s, rad/s] */
+    nasmc_theta theta;            /* the true robot */
+    double t0;                    /* [s] */
+    double a;                     /* [m] */
+    double initial_pose[3];       /* base [x, y, psi] */
+    double max_speed[2];          /* firmware clamp [m/s, rad/s], > 0 */
+    double max_accel[2];          /* firmware rate clamp, > 0 */
+    int delay_steps;              /* 0 .. NASMC_PLANT_MAX_DELAY */
+    double slip_std;              /* delta_r std per axis per sample [m] */
+    double speed_noise_std[2];    /* delta_x std per sample [m/s, rad/s] */
+    double speed_bias[2];         /* constant delta_x [m/s, rad/s] */
     double odometry_noise_std[3]; /* [m, rad, m/s and rad/s] */
     int load_change_count;
     nasmc_load_change load_changes[NASMC_PLANT_MAX_LOAD_CHANGES];
@@ -52,9 +52,9 @@ typedef struct {
 
 typedef struct {
     nasmc_plant_settings settings;
-    double point[3];       /* true control point pose [rx, ry, psi] */
-    double speed[2];       /* true x(k) */
-    double applied[2];     /* last command applied after firmware clamps */
+    double point[3];   /* true control point pose [rx, ry, psi] */
+    double speed[2];   /* true x(k) */
+    double applied[2]; /* last command applied after firmware clamps */
     double queue[NASMC_PLANT_MAX_DELAY + 1][2];
     int queue_head;
     nasmc_theta theta_now; /* theta after load changes */
@@ -75,8 +75,7 @@ typedef struct {
 void nasmc_plant_settings_default(nasmc_plant_settings *s);
 
 /* 0 on success; otherwise -1 and a message naming the setting. */
-int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s,
-                     char *message, int message_len);
+int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s, char *message, int message_len);
 
 void nasmc_plant_step(nasmc_plant *p, const double command[2]);
 void nasmc_plant_measure(nasmc_plant *p, nasmc_odometry *odom);

@@ -17,9 +17,9 @@ namespace nasmc {
 
 // Every sweep scenario lasts this long and is measured after the settle
 // time, like the shipped pentagons.
-constexpr double kSweepDuration = 150.0;    // [s]
-constexpr double kSweepSettleTime = 50.0;   // [s]
-constexpr double kSweepWithinM = 0.02;      // "on the path": within 20 mm
+constexpr double kSweepDuration = 150.0;   // [s]
+constexpr double kSweepSettleTime = 50.0;  // [s]
+constexpr double kSweepWithinM = 0.02;     // "on the path": within 20 mm
 // A run that is within kSweepWithinM for less than this share of the time
 // after settle does not converge to the path: a limit cycle or worse.
 constexpr double kSweepLimitCycleShare = 0.4;
@@ -69,9 +69,9 @@ struct SweepCase {
   std::uint64_t seed = 0;
   int index = 0;
   SweepClass klass = SweepClass::kPolygon;
-  std::string robot;         // nasmc_robot_name
-  double path_speed = 0;     // [m/s]; lemniscate: the peak
-  std::string summary;       // one line with the drawn parameters
+  std::string robot;      // nasmc_robot_name
+  double path_speed = 0;  // [m/s]; lemniscate: the peak
+  std::string summary;    // one line with the drawn parameters
   Scenario scenario;
 };
 
@@ -86,17 +86,17 @@ Scenario sweep_scenario(const SweepCase& c, SweepMode mode);
 
 // One controller on one scenario, with the sweep's measures.
 struct SweepRun {
-  Metrics metrics;             // of run_closed_loop
-  double share_within = 0;     // of the samples after settle, within 20 mm
-  bool limit_cycle = false;    // share_within < kSweepLimitCycleShare
+  Metrics metrics;           // of run_closed_loop
+  double share_within = 0;   // of the samples after settle, within 20 mm
+  bool limit_cycle = false;  // share_within < kSweepLimitCycleShare
   // commands beyond the controller's own limits: |u| > max_speed (as
   // metrics.limit_violations) or |u(k) - u(k-1)| > max_accel T0
   long rate_violations = 0;
-  long first_violation_step = -1;     // the first of them, -1 if none
-  unsigned first_violation_status = 0;  // its nasmc_output.status
-  double worst_violation = 0;  // largest excess over the limit [m/s or rad/s]
-  double max_reference_lag = 0;   // governor [s]
-  int final_delay_steps = 0;      // delay in effect at the end
+  long first_violation_step = -1;        // the first of them, -1 if none
+  unsigned first_violation_status = 0;   // its nasmc_output.status
+  double worst_violation = 0;            // largest excess over the limit [m/s or rad/s]
+  double max_reference_lag = 0;          // governor [s]
+  int final_delay_steps = 0;             // delay in effect at the end
   double final_accel_limit[2] = {0, 0};  // acceleration limit in effect at the end
 };
 
@@ -136,14 +136,14 @@ SweepRun run_sweep(const Scenario& scenario, nasmc_controller_type type,
 // (its second term turns r' at up to w_max). theta is the one in effect at
 // the corner. Smooth paths (circle, lemniscate) have no jump: bound 0.
 struct ReachBound {
-  int jumps = 0;              // velocity jumps after settle
-  double worst_jump = 0;      // Delta of the corner with the largest peak_causal [m/s]
-  double worst_turn = 0;      // its turn angle [rad]
-  double accel_envelope = 0;  // A of the robot as drawn [m/s^2]
-  double lag = 0;             // L [s]; negative: the speeds may change before the corner
-  double peak_any = 0;        // largest over the corners [m]
-  double peak_causal = 0;     // largest over the corners [m]
-  double rms_causal = 0;      // [m], after settle
+  int jumps = 0;                // velocity jumps after settle
+  double worst_jump = 0;        // Delta of the corner with the largest peak_causal [m/s]
+  double worst_turn = 0;        // its turn angle [rad]
+  double accel_envelope = 0;    // A of the robot as drawn [m/s^2]
+  double lag = 0;               // L [s]; negative: the speeds may change before the corner
+  double peak_any = 0;          // largest over the corners [m]
+  double peak_causal = 0;       // largest over the corners [m]
+  double rms_causal = 0;        // [m], after settle
   double share_within_max = 1;  // within kSweepWithinM at most this share after settle
   // The worst corner sample by sample, for the report: time after the
   // corner s [s], Delta s, P_n, the bound Delta s - P_n [m].

@@ -38,9 +38,8 @@ class TelemetryPublisher {
 
   // Real-time safe: copies one sample into a bounded lock-free queue; no
   // allocation, no lock, no system call. Returns false when dropped.
-  bool publish(int64_t utime, const nasmc_controller& controller,
-               const nasmc_input& input, const nasmc_output& output,
-               double step_time_s);
+  bool publish(int64_t utime, const nasmc_controller& controller, const nasmc_input& input,
+               const nasmc_output& output, double step_time_s);
 
   uint64_t queued() const;   // accepted by publish()
   uint64_t sent() const;     // handed to lcm_publish successfully
@@ -54,11 +53,9 @@ class TelemetryPublisher {
 // Fills one telemetry message from a step: the controller (state after the
 // step), what it saw and what it computed. A pure copy, no allocation; the
 // publisher and tests use it, so what is sent is exactly what this writes.
-void fill_telemetry_message(int64_t utime, int64_t sequence,
-                            const nasmc_controller& controller,
-                            const nasmc_input& input,
-                            const nasmc_output& output, double step_time_s,
-                            int64_t dropped, nasmc_telemetry_t* message);
+void fill_telemetry_message(int64_t utime, int64_t sequence, const nasmc_controller& controller,
+                            const nasmc_input& input, const nasmc_output& output,
+                            double step_time_s, int64_t dropped, nasmc_telemetry_t* message);
 
 // Microseconds since the Unix epoch: LCM's convention for utime.
 int64_t wall_clock_utime();

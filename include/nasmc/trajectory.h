@@ -32,13 +32,13 @@ typedef enum {
 
 typedef struct {
     nasmc_trajectory_type type;
-    double size;       /* polygon side, lemniscate half-width [m] */
-    double radius;     /* circle [m] */
-    double speed;      /* path speed [m/s] (polygons, circle) */
-    double period;     /* lemniscate period [s] */
-    double center[2];  /* circle, lemniscate [m] */
-    double start[2];   /* polygons [m] */
-    double heading;    /* polygons: first side [rad] */
+    double size;      /* polygon side, lemniscate half-width [m] */
+    double radius;    /* circle [m] */
+    double speed;     /* path speed [m/s] (polygons, circle) */
+    double period;    /* lemniscate period [s] */
+    double center[2]; /* circle, lemniscate [m] */
+    double start[2];  /* polygons [m] */
+    double heading;   /* polygons: first side [rad] */
     int waypoint_count;
     double waypoint_time[NASMC_MAX_WAYPOINTS]; /* strictly increasing [s] */
     double waypoint[NASMC_MAX_WAYPOINTS][2];   /* [m] */
@@ -48,22 +48,20 @@ typedef struct {
 void nasmc_trajectory_default(nasmc_trajectory *t);
 
 /* 0 if usable; otherwise -1 and a message naming the field. */
-int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message,
-                              int message_len);
+int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message, int message_len);
 
 /* r_ref(time) [m]. */
-void nasmc_trajectory_eval(const nasmc_trajectory *t, double time,
-                           double point[2]);
+void nasmc_trajectory_eval(const nasmc_trajectory *t, double time, double point[2]);
 
 /* r_ref at time, time + t0 and time + 2 t0: the three samples the
  * controller's input needs (nasmc_input.ref). */
-void nasmc_trajectory_references(const nasmc_trajectory *t, double time,
-                                 double t0, double ref[3][2]);
+void nasmc_trajectory_references(const nasmc_trajectory *t, double time, double t0,
+                                 double ref[3][2]);
 
 /* r_ref at time + j t0 for j = 0 .. count-1: with a command delay the
  * controller reads further ahead (nasmc_input.ref, ref_count). */
-void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0,
-                              double ref[][2], int count);
+void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0, double ref[][2],
+                              int count);
 
 /* The heading of the path at time [rad]: where the robot should face. */
 double nasmc_trajectory_heading(const nasmc_trajectory *t, double time);

@@ -16,16 +16,14 @@ namespace {
 
 void check_keys(const YAML::Node& map, const std::set<std::string>& allowed,
                 const std::string& section, const std::string& where) {
-  if (!map.IsMap())
-    throw ConfigError(where + ": '" + section + "' must be a mapping");
+  if (!map.IsMap()) throw ConfigError(where + ": '" + section + "' must be a mapping");
   for (const auto& kv : map) {
     const std::string key =
         yaml_word(kv.first, section.empty() ? "a key" : "a key under " + section, where);
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw ConfigError(where + ": unknown key '" +
-                        (section.empty() ? key : section + "." + key) +
+      throw ConfigError(where + ": unknown key '" + (section.empty() ? key : section + "." + key) +
                         "' (allowed: " + list + ")");
     }
   }
@@ -35,16 +33,15 @@ std::string dotted(const std::string& section, const std::string& key) {
   return section.empty() ? key : section + "." + key;
 }
 
-double number(const YAML::Node& node, const std::string& key,
-              const std::string& where) {
+double number(const YAML::Node& node, const std::string& key, const std::string& where) {
   const std::vector<double> v = yaml_numbers(node, key, where);
   if (v.size() != 1) throw ConfigError(where + ": '" + key + "' must be one number");
   return v[0];
 }
 
 // n numbers; a scalar is accepted for every entry when allow_scalar.
-void numbers(const YAML::Node& node, const std::string& key,
-             const std::string& where, int n, bool allow_scalar, double* out) {
+void numbers(const YAML::Node& node, const std::string& key, const std::string& where, int n,
+             bool allow_scalar, double* out) {
   const std::vector<double> v = yaml_numbers(node, key, where);
   if (allow_scalar && v.size() == 1) {
     for (int i = 0; i < n; ++i) out[i] = v[0];
@@ -52,15 +49,13 @@ void numbers(const YAML::Node& node, const std::string& key,
   }
   if (static_cast<int>(v.size()) != n) {
     std::ostringstream msg;
-    msg << where << ": '" << key << "' must have " << n << " numbers, got "
-        << v.size();
+    msg << where << ": '" << key << "' must have " << n << " numbers, got " << v.size();
     throw ConfigError(msg.str());
   }
   for (int i = 0; i < n; ++i) out[i] = v[i];
 }
 
-void require(bool ok, const std::string& where, const std::string& key,
-             const std::string& what) {
+void require(bool ok, const std::string& where, const std::string& key, const std::string& what) {
   if (!ok) throw ConfigError(where + ": '" + key + "' " + what);
 }
 
@@ -78,8 +73,8 @@ double lemniscate_length(double size) {
   return length;
 }
 
-void parse_theta(const YAML::Node& node, const std::string& key,
-                 const std::string& where, nasmc_theta* theta) {
+void parse_theta(const YAML::Node& node, const std::string& key, const std::string& where,
+                 nasmc_theta* theta) {
   if (node.IsScalar()) {
     const nasmc_theta* named = theta_by_robot_name(node.Scalar());
     if (named) {
@@ -92,21 +87,19 @@ void parse_theta(const YAML::Node& node, const std::string& key,
 
 }  // namespace
 
-nasmc_trajectory parse_trajectory(const YAML::Node& node,
-                                  const std::string& where) {
+nasmc_trajectory parse_trajectory(const YAML::Node& node, const std::string& where) {
   const std::string sec = "trajectory";
   nasmc_trajectory t;
   nasmc_trajectory_default(&t);
   if (!node || node.IsNull()) return t;
-  check_keys(node, {"type", "size", "radius", "speed", "period", "center",
-                    "start", "heading", "points"},
+  check_keys(node,
+             {"type", "size", "radius", "speed", "period", "center", "start", "heading", "points"},
              sec, where);
   if (node["type"]) {
     const std::string type = yaml_word(node["type"], dotted(sec, "type"), where);
     t.type = nasmc_trajectory_type_from_name(type.c_str());
     require(t.type != NASMC_TRAJ_TYPE_COUNT, where, dotted(sec, "type"),
-            "must be pentagon, circle, square, lemniscate or waypoints (got '" +
-                type + "')");
+            "must be pentagon, circle, square, lemniscate or waypoints (got '" + type + "')");
   }
   if (t.type == NASMC_TRAJ_CIRCLE) t.center[1] = t.radius;
   if (node["size"]) t.size = number(node["size"], dotted(sec, "size"), where);
@@ -120,28 +113,25 @@ nasmc_trajectory parse_trajectory(const YAML::Node& node,
   if (node["start"]) numbers(node["start"], dotted(sec, "start"), where, 2, false, t.start);
   if (node["heading"]) t.heading = number(node["heading"], dotted(sec, "heading"), where);
   if (t.type == NASMC_TRAJ_LEMNISCATE && node["speed"] && !node["period"]) {
-    require(t.speed > 0.0 && t.size > 0.0, where, dotted(sec, "speed"),
-            "and size must be > 0");
+    require(t.speed > 0.0 && t.size > 0.0, where, dotted(sec, "speed"), "and size must be > 0");
     t.period = lemniscate_length(t.size) / t.speed;
   }
   if (node["points"]) {
     const YAML::Node& pts = node["points"];
-    require(pts.IsSequence(), where, dotted(sec, "points"),
-            "must be a list of [time, x, y]");
-    require(pts.size() >= 1 && pts.size() <= NASMC_MAX_WAYPOINTS, where,
-            dotted(sec, "points"), "must hold 1 to 256 points");
+    require(pts.IsSequence(), where, dotted(sec, "points"), "must be a list of [time, x, y]");
+    require(pts.size() >= 1 && pts.size() <= NASMC_MAX_WAYPOINTS, where, dotted(sec, "points"),
+            "must hold 1 to 256 points");
     t.waypoint_count = static_cast<int>(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       double p[3];
-      numbers(pts[i], dotted(sec, "points") + "[" + std::to_string(i) + "]", where, 3,
-              false, p);
+      numbers(pts[i], dotted(sec, "points") + "[" + std::to_string(i) + "]", where, 3, false, p);
       t.waypoint_time[i] = p[0];
       t.waypoint[i][0] = p[1];
       t.waypoint[i][1] = p[2];
     }
   }
-  require(t.type != NASMC_TRAJ_WAYPOINTS || node["points"], where,
-          dotted(sec, "points"), "is needed for type waypoints");
+  require(t.type != NASMC_TRAJ_WAYPOINTS || node["points"], where, dotted(sec, "points"),
+          "is needed for type waypoints");
   char message[160];
   if (nasmc_trajectory_validate(&t, message, sizeof(message)) != 0)
     throw ConfigError(where + ": " + message);
@@ -232,7 +222,8 @@ void check_trajectory_keys(const YAML::Node& node, const std::string& where) {
                         type_name + " (its keys: " + join(used) + ")");
   }
   if (type == NASMC_TRAJ_LEMNISCATE && node["speed"] && node["period"])
-    throw ConfigError(where + ": 'trajectory.speed' and 'trajectory.period' both set the "
+    throw ConfigError(where +
+                      ": 'trajectory.speed' and 'trajectory.period' both set the "
                       "lemniscate's period: give one of them");
 }
 
@@ -240,8 +231,7 @@ std::string trajectory_speed_problem(const nasmc_trajectory& t, const double max
   // a relative margin so that a path exactly at the limit passes
   const auto above = [](double value, double limit) { return value > limit * (1.0 + 1e-9); };
   const std::string lin_limit = "the linear speed limit " + short_number(max_speed[0]) + " m/s";
-  const std::string ang_limit =
-      "the angular speed limit " + short_number(max_speed[1]) + " rad/s";
+  const std::string ang_limit = "the angular speed limit " + short_number(max_speed[1]) + " rad/s";
   switch (t.type) {
     case NASMC_TRAJ_PENTAGON:
     case NASMC_TRAJ_SQUARE:
@@ -260,29 +250,27 @@ std::string trajectory_speed_problem(const nasmc_trajectory& t, const double max
       const double w = 2.0 * M_PI / t.period;
       const double peak_speed = std::sqrt(2.0) * t.size * w;  // at the crossing
       const double peak_turn = lemniscate_peak_turn_per_w() * w;
-      const std::string shape = " (size " + short_number(t.size) + " m, period " +
-                                short_number(t.period) + " s)";
+      const std::string shape =
+          " (size " + short_number(t.size) + " m, period " + short_number(t.period) + " s)";
       if (above(peak_speed, max_speed[0]))
-        return "the lemniscate's peak path speed " + short_number(peak_speed) + " m/s" +
-               shape + " is above " + lin_limit;
+        return "the lemniscate's peak path speed " + short_number(peak_speed) + " m/s" + shape +
+               " is above " + lin_limit;
       if (above(peak_turn, max_speed[1]))
-        return "the lemniscate's peak heading rate " + short_number(peak_turn) + " rad/s" +
-               shape + " is above " + ang_limit;
+        return "the lemniscate's peak heading rate " + short_number(peak_turn) + " rad/s" + shape +
+               " is above " + ang_limit;
       return "";
     }
     case NASMC_TRAJ_WAYPOINTS:
       for (int i = 1; i < t.waypoint_count; ++i) {
-        const double speed =
-            std::hypot(t.waypoint[i][0] - t.waypoint[i - 1][0],
-                       t.waypoint[i][1] - t.waypoint[i - 1][1]) /
-            (t.waypoint_time[i] - t.waypoint_time[i - 1]);
+        const double speed = std::hypot(t.waypoint[i][0] - t.waypoint[i - 1][0],
+                                        t.waypoint[i][1] - t.waypoint[i - 1][1]) /
+                             (t.waypoint_time[i] - t.waypoint_time[i - 1]);
         if (above(speed, max_speed[0]))
           return "trajectory.points[" + std::to_string(i) + "] is reached at " +
                  short_number(speed) + " m/s from the point before, above " + lin_limit;
       }
       return "";
-    default:
-      return "";
+    default: return "";
   }
 }
 
@@ -319,8 +307,7 @@ std::string scenario_to_yaml(const Scenario& sc, const std::string& description)
         y << "    - " << exact_list(p, 3) << "\n";
       }
       break;
-    default:
-      break;
+    default: break;
   }
   const nasmc_plant_settings& p = sc.plant;
   y << "plant:\n";
@@ -362,8 +349,7 @@ namespace {
 // duration, sample_time, seed and initial_pose.
 void parse_run_keys(const YAML::Node& root, const std::string& where, Scenario& sc) {
   if (root["duration"]) sc.duration = number(root["duration"], "duration", where);
-  require(sc.duration > 0.0 && sc.duration <= 1.0e6, where, "duration",
-          "must be in (0, 1e6] s");
+  require(sc.duration > 0.0 && sc.duration <= 1.0e6, where, "duration", "must be in (0, 1e6] s");
   if (root["sample_time"]) sc.sample_time = number(root["sample_time"], "sample_time", where);
   require(sc.sample_time >= 1e-4 && sc.sample_time <= 10.0, where, "sample_time",
           "must be in [1e-4, 10] s");
@@ -389,18 +375,15 @@ void parse_odometry_noise(const YAML::Node& node, const std::string& where,
   }
 }
 
-void parse_load_changes(const YAML::Node& lcs, const std::string& where,
-                        nasmc_plant_settings& p) {
-  require(lcs.IsSequence(), where, "plant.load_changes",
-          "must be a list of {time, theta_scale}");
+void parse_load_changes(const YAML::Node& lcs, const std::string& where, nasmc_plant_settings& p) {
+  require(lcs.IsSequence(), where, "plant.load_changes", "must be a list of {time, theta_scale}");
   require(lcs.size() <= NASMC_PLANT_MAX_LOAD_CHANGES, where, "plant.load_changes",
           "holds at most 16 entries");
   p.load_change_count = static_cast<int>(lcs.size());
   for (std::size_t i = 0; i < lcs.size(); ++i) {
     const std::string key = "plant.load_changes[" + std::to_string(i) + "]";
     check_keys(lcs[i], {"time", "theta_scale"}, key, where);
-    require(lcs[i]["time"] && lcs[i]["theta_scale"], where, key,
-            "needs both time and theta_scale");
+    require(lcs[i]["time"] && lcs[i]["theta_scale"], where, key, "needs both time and theta_scale");
     p.load_changes[i].time = number(lcs[i]["time"], key + ".time", where);
     numbers(lcs[i]["theta_scale"], key + ".theta_scale", where, 6, false,
             p.load_changes[i].theta_scale);
@@ -410,15 +393,14 @@ void parse_load_changes(const YAML::Node& lcs, const std::string& where,
 // The plant: section; nasmc_plant_init checks the result as a whole.
 void parse_plant(const YAML::Node& pl, const std::string& where, nasmc_plant_settings& p) {
   const std::string sec = "plant";
-  check_keys(pl, {"theta", "robot", "a", "max_speed", "max_accel", "delay_steps",
-                  "slip_std", "speed_noise_std", "speed_bias", "odometry_noise_std",
-                  "load_changes"},
+  check_keys(pl,
+             {"theta", "robot", "a", "max_speed", "max_accel", "delay_steps", "slip_std",
+              "speed_noise_std", "speed_bias", "odometry_noise_std", "load_changes"},
              sec, where);
   if (pl["robot"]) {
     const std::string name = yaml_word(pl["robot"], "plant.robot", where);
     const nasmc_theta* th = theta_by_robot_name(name);
-    require(th != nullptr, where, "plant.robot",
-            "is not a known robot (got '" + name + "')");
+    require(th != nullptr, where, "plant.robot", "is not a known robot (got '" + name + "')");
     p.theta = *th;
   }
   if (pl["theta"]) parse_theta(pl["theta"], "plant.theta", where, &p.theta);
@@ -427,8 +409,8 @@ void parse_plant(const YAML::Node& pl, const std::string& where, nasmc_plant_set
   if (pl["max_accel"]) numbers(pl["max_accel"], "plant.max_accel", where, 2, false, p.max_accel);
   if (pl["delay_steps"]) {
     const double d = number(pl["delay_steps"], "plant.delay_steps", where);
-    require(d >= 0 && d <= NASMC_PLANT_MAX_DELAY && d == std::floor(d), where,
-            "plant.delay_steps", "must be a whole number in [0, 32]");
+    require(d >= 0 && d <= NASMC_PLANT_MAX_DELAY && d == std::floor(d), where, "plant.delay_steps",
+            "must be a whole number in [0, 32]");
     p.delay_steps = static_cast<int>(d);
   }
   if (pl["slip_std"]) p.slip_std = number(pl["slip_std"], "plant.slip_std", where);
@@ -440,22 +422,22 @@ void parse_plant(const YAML::Node& pl, const std::string& where, nasmc_plant_set
 }
 
 // metrics: and controller:, then the path's speed against both robots' limits.
-void parse_metrics_and_controller(const YAML::Node& root, const std::string& where,
-                                  Scenario& sc) {
+void parse_metrics_and_controller(const YAML::Node& root, const std::string& where, Scenario& sc) {
   if (root["metrics"]) {
     check_keys(root["metrics"], {"settle_time"}, "metrics", where);
     if (root["metrics"]["settle_time"])
       sc.settle_time = number(root["metrics"]["settle_time"], "metrics.settle_time", where);
   }
-  require(sc.settle_time >= 0.0 && sc.settle_time < sc.duration, where,
-          "metrics.settle_time", "must be in [0, duration)");
+  require(sc.settle_time >= 0.0 && sc.settle_time < sc.duration, where, "metrics.settle_time",
+          "must be in [0, duration)");
   nasmc_settings probe;  // the controller this scenario would run, at defaults
   nasmc_settings_default(&probe);
   if (root["controller"]) {
     sc.controller = root["controller"];
     // One clock for plant and controller: T0 is the scenario's.
     if (sc.controller.IsMap() && sc.controller["sample_time"])
-      throw ConfigError(where + ": 'controller.sample_time' cannot differ from the plant's; "
+      throw ConfigError(where +
+                        ": 'controller.sample_time' cannot differ from the plant's; "
                         "set 'sample_time' at the top of the scenario");
     // Check it now so a typo fails at load time, not mid-run.
     apply_controller_yaml(sc.controller, &probe, where + " (controller)");
@@ -475,8 +457,9 @@ Scenario parse_scenario_checked(const YAML::Node& root, const std::string& where
   nasmc_plant_settings_default(&sc.plant);
   nasmc_trajectory_default(&sc.trajectory);
   if (!root.IsMap()) throw ConfigError(where + ": a scenario must be a YAML mapping");
-  check_keys(root, {"description", "duration", "sample_time", "seed", "initial_pose",
-                    "trajectory", "plant", "metrics", "controller"},
+  check_keys(root,
+             {"description", "duration", "sample_time", "seed", "initial_pose", "trajectory",
+              "plant", "metrics", "controller"},
              "", where);
   parse_run_keys(root, where, sc);
   check_trajectory_keys(root["trajectory"], where);

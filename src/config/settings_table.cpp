@@ -20,8 +20,8 @@ struct Entry {
 };
 
 template <typename F>
-Entry real(const std::string& key, int count, const std::string& unit,
-           const std::string& help, F f) {
+Entry real(const std::string& key, int count, const std::string& unit, const std::string& help,
+           F f) {
   return Entry{SettingInfo{key, count, unit, help}, Kind::Real,
                [f](nasmc_settings* s) -> void* { return f(s); }};
 }
@@ -33,153 +33,145 @@ const char kThetaUnits[] = "s, s, s m/rad^2, -, s/m, -";
 // Sample time, control point, kinematic loop, limits, delay and governor.
 std::vector<Entry> loop_entries() {
   return {
-    real("sample_time", 1, "s", "T0 of eqs. (1)-(2)",
-         [](nasmc_settings* s) { return &s->t0; }),
-    real("control_point_offset", 1, "m", "a: control point ahead of the axle",
-         [](nasmc_settings* s) { return &s->a; }),
-    real("kinematic.gain", 2, "-", "k_x, k_y of (3), per sample, (0, 1]",
-         [](nasmc_settings* s) { return s->kinematic.gain; }),
-    real("kinematic.saturation", 2, "m", "b_x, b_y of (3)",
-         [](nasmc_settings* s) { return s->kinematic.saturation; }),
-    real("kinematic.design_accel", 2, "m/s^2, rad/s^2",
-         "accelerations the kinematic gains are for; lower limits scale them down",
-         [](nasmc_settings* s) { return s->kinematic_design_accel; }),
-    real("kinematic.design_gain", 1, "-",
-         "speed-loop g = T0/theta1 the kinematic gains are for; a slower robot scales them down",
-         [](nasmc_settings* s) { return &s->kinematic_design_gain; }),
-    real("limits.max_speed", 2, "m/s, rad/s", "command and x_ref limits",
-         [](nasmc_settings* s) { return s->max_speed; }),
-    real("limits.max_accel", 2, "m/s^2, rad/s^2", "command rate limits",
-         [](nasmc_settings* s) { return s->max_accel; }),
-    Entry{SettingInfo{"limits.detect", 1, "bool",
-                      "lower max_accel in effect when the robot is seen slower"},
-          Kind::Flag, [](nasmc_settings* s) -> void* { return &s->detect_limits; }},
-    real("limits.detect_floor", 2, "m/s^2, rad/s^2",
-         "the detector never lowers the limit below this (nor 0.3 max_accel)",
-         [](nasmc_settings* s) { return s->detect_floor; }),
-    Entry{SettingInfo{"delay_steps", 1, "samples",
-                      "command delay: auto (-1, estimated) or 0..4"},
-          Kind::Delay, [](nasmc_settings* s) -> void* { return &s->delay_steps; }},
-    Entry{SettingInfo{"governor.enabled", 1, "bool",
-                      "slow the reference clock when the robot cannot keep up"},
-          Kind::Flag, [](nasmc_settings* s) -> void* { return &s->governor_enabled; }},
-    real("governor.min_rate", 1, "-", "slowest reference clock rate, [0.05, 1]",
-         [](nasmc_settings* s) { return &s->governor_min_rate; }),
-    real("governor.max_rate", 1, "-", "catch-up clock rate, [1, 4]",
-         [](nasmc_settings* s) { return &s->governor_max_rate; }),
-    real("governor.max_lag", 1, "s", "bound on the reference clock's lag",
-         [](nasmc_settings* s) { return &s->governor_max_lag; }),
+      real("sample_time", 1, "s", "T0 of eqs. (1)-(2)", [](nasmc_settings* s) { return &s->t0; }),
+      real("control_point_offset", 1, "m", "a: control point ahead of the axle",
+           [](nasmc_settings* s) { return &s->a; }),
+      real("kinematic.gain", 2, "-", "k_x, k_y of (3), per sample, (0, 1]",
+           [](nasmc_settings* s) { return s->kinematic.gain; }),
+      real("kinematic.saturation", 2, "m", "b_x, b_y of (3)",
+           [](nasmc_settings* s) { return s->kinematic.saturation; }),
+      real("kinematic.design_accel", 2, "m/s^2, rad/s^2",
+           "accelerations the kinematic gains are for; lower limits scale them down",
+           [](nasmc_settings* s) { return s->kinematic_design_accel; }),
+      real("kinematic.design_gain", 1, "-",
+           "speed-loop g = T0/theta1 the kinematic gains are for; a slower robot scales them down",
+           [](nasmc_settings* s) { return &s->kinematic_design_gain; }),
+      real("limits.max_speed", 2, "m/s, rad/s", "command and x_ref limits",
+           [](nasmc_settings* s) { return s->max_speed; }),
+      real("limits.max_accel", 2, "m/s^2, rad/s^2", "command rate limits",
+           [](nasmc_settings* s) { return s->max_accel; }),
+      Entry{SettingInfo{"limits.detect", 1, "bool",
+                        "lower max_accel in effect when the robot is seen slower"},
+            Kind::Flag, [](nasmc_settings* s) -> void* { return &s->detect_limits; }},
+      real("limits.detect_floor", 2, "m/s^2, rad/s^2",
+           "the detector never lowers the limit below this (nor 0.3 max_accel)",
+           [](nasmc_settings* s) { return s->detect_floor; }),
+      Entry{SettingInfo{"delay_steps", 1, "samples", "command delay: auto (-1, estimated) or 0..4"},
+            Kind::Delay, [](nasmc_settings* s) -> void* { return &s->delay_steps; }},
+      Entry{SettingInfo{"governor.enabled", 1, "bool",
+                        "slow the reference clock when the robot cannot keep up"},
+            Kind::Flag, [](nasmc_settings* s) -> void* { return &s->governor_enabled; }},
+      real("governor.min_rate", 1, "-", "slowest reference clock rate, [0.05, 1]",
+           [](nasmc_settings* s) { return &s->governor_min_rate; }),
+      real("governor.max_rate", 1, "-", "catch-up clock rate, [1, 4]",
+           [](nasmc_settings* s) { return &s->governor_max_rate; }),
+      real("governor.max_lag", 1, "s", "bound on the reference clock's lag",
+           [](nasmc_settings* s) { return &s->governor_max_lag; }),
   };
 }
 
 // The sliding surface, the reaching law and the robust term.
 std::vector<Entry> sliding_entries() {
   return {
-    real("sliding.lambda", 2, "1/s", "lambda_i of (6)",
-         [](nasmc_settings* s) { return s->lambda; }),
-    real("sliding.alpha", 2, "1/s",
-         "alpha_i of A in (11), alpha T0 <= 1 (the paper's |alpha| <= 1, relaxed)",
-         [](nasmc_settings* s) { return s->alpha; }),
-    real("sliding.eta", 2, "m/s^2, rad/s^2", "eta_i of (11)",
-         [](nasmc_settings* s) { return s->eta; }),
-    real("sliding.boundary_layer", 2, "m/s, rad/s",
-         "0: sign(S); > 0: S/phi saturated",
-         [](nasmc_settings* s) { return s->boundary_layer; }),
-    Entry{SettingInfo{"robust.enabled", 1, "bool", "u_Delta of (46) on/off"},
-          Kind::Flag,
-          [](nasmc_settings* s) -> void* { return &s->robust_enabled; }},
-    real("robust.alpha0", 1, "m/s", "alpha_0 of (41)",
-         [](nasmc_settings* s) { return &s->robust_alpha0; }),
-    real("robust.gain", 1, "-", "kappa_Delta: Delta of (46) scaled by it, (0, 1]",
-         [](nasmc_settings* s) { return &s->robust_gain; }),
-    real("robust.max", 2, "m/s, rad/s", "cap on Delta_i",
-         [](nasmc_settings* s) { return s->robust_max; }),
+      real("sliding.lambda", 2, "1/s", "lambda_i of (6)",
+           [](nasmc_settings* s) { return s->lambda; }),
+      real("sliding.alpha", 2, "1/s",
+           "alpha_i of A in (11), alpha T0 <= 1 (the paper's |alpha| <= 1, relaxed)",
+           [](nasmc_settings* s) { return s->alpha; }),
+      real("sliding.eta", 2, "m/s^2, rad/s^2", "eta_i of (11)",
+           [](nasmc_settings* s) { return s->eta; }),
+      real("sliding.boundary_layer", 2, "m/s, rad/s", "0: sign(S); > 0: S/phi saturated",
+           [](nasmc_settings* s) { return s->boundary_layer; }),
+      Entry{SettingInfo{"robust.enabled", 1, "bool", "u_Delta of (46) on/off"}, Kind::Flag,
+            [](nasmc_settings* s) -> void* { return &s->robust_enabled; }},
+      real("robust.alpha0", 1, "m/s", "alpha_0 of (41)",
+           [](nasmc_settings* s) { return &s->robust_alpha0; }),
+      real("robust.gain", 1, "-", "kappa_Delta: Delta of (46) scaled by it, (0, 1]",
+           [](nasmc_settings* s) { return &s->robust_gain; }),
+      real("robust.max", 2, "m/s, rad/s", "cap on Delta_i",
+           [](nasmc_settings* s) { return s->robust_max; }),
   };
 }
 
 // The learning laws and the projection set.
 std::vector<Entry> adaptation_entries() {
   return {
-    real("adaptation.gamma_f", 1, "-", "gamma_1 of (28)",
-         [](nasmc_settings* s) { return &s->gamma_f; }),
-    real("adaptation.gamma_g", 1, "(m/s)^-2", "gamma_2 of (29)",
-         [](nasmc_settings* s) { return &s->gamma_g; }),
-    real("adaptation.gamma_delta", 1, "-", "gamma_3 of (30)",
-         [](nasmc_settings* s) { return &s->gamma_delta; }),
-    real("adaptation.g_init", 2, "-", "g_hat at start",
-         [](nasmc_settings* s) { return s->g_init; }),
-    real("adaptation.rls_forgetting", 1, "-", "forgetting factor mu of the least squares law",
-         [](nasmc_settings* s) { return &s->rls_forgetting; }),
-    real("adaptation.rls_initial_covariance", 1, "-", "P(0) = p0 I",
-         [](nasmc_settings* s) { return &s->rls_initial_covariance; }),
-    real("adaptation.rls_max_trace", 1, "-", "cap on trace(P)",
-         [](nasmc_settings* s) { return &s->rls_max_trace; }),
-    real("adaptation.leakage", 1, "-", "sigma: W_f, W_delta shrink by 1 - sigma per update",
-         [](nasmc_settings* s) { return &s->leakage; }),
-    real("adaptation.weight_init_std", 1, "m/s", "std of the random W_f, W_delta",
-         [](nasmc_settings* s) { return &s->weight_init_std; }),
-    Entry{SettingInfo{"adaptation.seed", 1, "-", "seed of the initial weights"},
-          Kind::Seed, [](nasmc_settings* s) -> void* { return &s->seed; }},
-    real("projection.bound_f", 1, "m/s", "sigma_f: ||W_fi|| bound",
-         [](nasmc_settings* s) { return &s->bound_f; }),
-    real("projection.bound_delta", 1, "m/s", "sigma_delta: ||W_deltai|| bound",
-         [](nasmc_settings* s) { return &s->bound_delta; }),
-    real("projection.g_min", 1, "-", "lower bound of g_hat_i",
-         [](nasmc_settings* s) { return &s->g_min; }),
-    real("projection.g_max", 1, "-", "upper bound of g_hat_i",
-         [](nasmc_settings* s) { return &s->g_max; }),
+      real("adaptation.gamma_f", 1, "-", "gamma_1 of (28)",
+           [](nasmc_settings* s) { return &s->gamma_f; }),
+      real("adaptation.gamma_g", 1, "(m/s)^-2", "gamma_2 of (29)",
+           [](nasmc_settings* s) { return &s->gamma_g; }),
+      real("adaptation.gamma_delta", 1, "-", "gamma_3 of (30)",
+           [](nasmc_settings* s) { return &s->gamma_delta; }),
+      real("adaptation.g_init", 2, "-", "g_hat at start",
+           [](nasmc_settings* s) { return s->g_init; }),
+      real("adaptation.rls_forgetting", 1, "-", "forgetting factor mu of the least squares law",
+           [](nasmc_settings* s) { return &s->rls_forgetting; }),
+      real("adaptation.rls_initial_covariance", 1, "-", "P(0) = p0 I",
+           [](nasmc_settings* s) { return &s->rls_initial_covariance; }),
+      real("adaptation.rls_max_trace", 1, "-", "cap on trace(P)",
+           [](nasmc_settings* s) { return &s->rls_max_trace; }),
+      real("adaptation.leakage", 1, "-", "sigma: W_f, W_delta shrink by 1 - sigma per update",
+           [](nasmc_settings* s) { return &s->leakage; }),
+      real("adaptation.weight_init_std", 1, "m/s", "std of the random W_f, W_delta",
+           [](nasmc_settings* s) { return &s->weight_init_std; }),
+      Entry{SettingInfo{"adaptation.seed", 1, "-", "seed of the initial weights"}, Kind::Seed,
+            [](nasmc_settings* s) -> void* { return &s->seed; }},
+      real("projection.bound_f", 1, "m/s", "sigma_f: ||W_fi|| bound",
+           [](nasmc_settings* s) { return &s->bound_f; }),
+      real("projection.bound_delta", 1, "m/s", "sigma_delta: ||W_deltai|| bound",
+           [](nasmc_settings* s) { return &s->bound_delta; }),
+      real("projection.g_min", 1, "-", "lower bound of g_hat_i",
+           [](nasmc_settings* s) { return &s->g_min; }),
+      real("projection.g_max", 1, "-", "upper bound of g_hat_i",
+           [](nasmc_settings* s) { return &s->g_max; }),
   };
 }
 
 // The two RBF layers.
 std::vector<Entry> network_entries() {
   return {
-    real("rbf_f.scale", NASMC_RBF_INPUTS, "input units", "range of each x_bar input",
-         [](nasmc_settings* s) { return s->rbf_f.scale; }),
-    real("rbf_f.centres", NASMC_NEURONS * NASMC_RBF_INPUTS, "scaled",
-         "c_j of phi, one row of 8 per neuron",
-         [](nasmc_settings* s) { return &s->rbf_f.centre[0][0]; }),
-    real("rbf_f.width", NASMC_NEURONS, "scaled", "sigma_j of phi",
-         [](nasmc_settings* s) { return s->rbf_f.width; }),
-    real("rbf_delta.scale", NASMC_RBF_INPUTS, "input units", "range of each S_bar input",
-         [](nasmc_settings* s) { return s->rbf_delta.scale; }),
-    real("rbf_delta.centres", NASMC_NEURONS * NASMC_RBF_INPUTS, "scaled",
-         "c_j of psi, one row of 8 per neuron",
-         [](nasmc_settings* s) { return &s->rbf_delta.centre[0][0]; }),
-    real("rbf_delta.width", NASMC_NEURONS, "scaled", "sigma_j of psi",
-         [](nasmc_settings* s) { return s->rbf_delta.width; }),
+      real("rbf_f.scale", NASMC_RBF_INPUTS, "input units", "range of each x_bar input",
+           [](nasmc_settings* s) { return s->rbf_f.scale; }),
+      real("rbf_f.centres", NASMC_NEURONS * NASMC_RBF_INPUTS, "scaled",
+           "c_j of phi, one row of 8 per neuron",
+           [](nasmc_settings* s) { return &s->rbf_f.centre[0][0]; }),
+      real("rbf_f.width", NASMC_NEURONS, "scaled", "sigma_j of phi",
+           [](nasmc_settings* s) { return s->rbf_f.width; }),
+      real("rbf_delta.scale", NASMC_RBF_INPUTS, "input units", "range of each S_bar input",
+           [](nasmc_settings* s) { return s->rbf_delta.scale; }),
+      real("rbf_delta.centres", NASMC_NEURONS * NASMC_RBF_INPUTS, "scaled",
+           "c_j of psi, one row of 8 per neuron",
+           [](nasmc_settings* s) { return &s->rbf_delta.centre[0][0]; }),
+      real("rbf_delta.width", NASMC_NEURONS, "scaled", "sigma_j of psi",
+           [](nasmc_settings* s) { return s->rbf_delta.width; }),
   };
 }
 
 // The peers: PID, SMC's nominal robot, the oracle, adaptive compensation.
 std::vector<Entry> peer_entries() {
   return {
-    real("pid.kp", 2, "-", "proportional gains",
-         [](nasmc_settings* s) { return s->pid_kp; }),
-    real("pid.ki", 2, "1/s", "integral gains",
-         [](nasmc_settings* s) { return s->pid_ki; }),
-    real("pid.kd", 2, "s", "derivative gains",
-         [](nasmc_settings* s) { return s->pid_kd; }),
-    real("nominal.theta", 6, kThetaUnits, "the nominal robot's theta (smc's f and g)",
-         [](nasmc_settings* s) { return s->nominal_theta.theta; }),
-    real("oracle.theta", 6, kThetaUnits, "the true robot's theta",
-         [](nasmc_settings* s) { return s->oracle_theta.theta; }),
-    real("adaptive.theta_init", 6, kThetaUnits, "theta_hat at start",
-         [](nasmc_settings* s) { return s->adaptive_theta_init.theta; }),
-    real("adaptive.k", 2, "1/s", "K of sigma",
-         [](nasmc_settings* s) { return s->adaptive_k; }),
-    real("adaptive.gamma", 6, "-", "Gamma_a diagonal",
-         [](nasmc_settings* s) { return s->adaptive_gamma; }),
-    real("adaptive.leak", 6, "-", "L diagonal (sigma-modification)",
-         [](nasmc_settings* s) { return s->adaptive_leak; }),
+      real("pid.kp", 2, "-", "proportional gains", [](nasmc_settings* s) { return s->pid_kp; }),
+      real("pid.ki", 2, "1/s", "integral gains", [](nasmc_settings* s) { return s->pid_ki; }),
+      real("pid.kd", 2, "s", "derivative gains", [](nasmc_settings* s) { return s->pid_kd; }),
+      real("nominal.theta", 6, kThetaUnits, "the nominal robot's theta (smc's f and g)",
+           [](nasmc_settings* s) { return s->nominal_theta.theta; }),
+      real("oracle.theta", 6, kThetaUnits, "the true robot's theta",
+           [](nasmc_settings* s) { return s->oracle_theta.theta; }),
+      real("adaptive.theta_init", 6, kThetaUnits, "theta_hat at start",
+           [](nasmc_settings* s) { return s->adaptive_theta_init.theta; }),
+      real("adaptive.k", 2, "1/s", "K of sigma", [](nasmc_settings* s) { return s->adaptive_k; }),
+      real("adaptive.gamma", 6, "-", "Gamma_a diagonal",
+           [](nasmc_settings* s) { return s->adaptive_gamma; }),
+      real("adaptive.leak", 6, "-", "L diagonal (sigma-modification)",
+           [](nasmc_settings* s) { return s->adaptive_leak; }),
   };
 }
 
 const std::vector<Entry>& table() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> all;
-    for (auto part : {loop_entries, sliding_entries, adaptation_entries, network_entries,
-                      peer_entries}) {
+    for (auto part :
+         {loop_entries, sliding_entries, adaptation_entries, network_entries, peer_entries}) {
       std::vector<Entry> entries = part();
       all.insert(all.end(), entries.begin(), entries.end());
     }
@@ -196,7 +188,8 @@ const Entry* find(const std::string& key) {
 
 const std::vector<std::string>& word_keys() {
   static const std::vector<std::string> keys = {
-      "controller", "adaptation.f_structure", "adaptation.signal", "adaptation.law", "nominal.robot", "oracle.robot", "adaptive.robot"};
+      "controller",    "adaptation.f_structure", "adaptation.signal", "adaptation.law",
+      "nominal.robot", "oracle.robot",           "adaptive.robot"};
   return keys;
 }
 
@@ -243,17 +236,15 @@ const nasmc_theta* robot_by_name(const std::string& name) {
 // Flattens a scalar, a sequence or a sequence of sequences into numbers.
 // Depth is capped: no setting nests deeper than rows of a matrix, and YAML
 // aliases can build a node that contains itself.
-void flatten(const YAML::Node& node, const std::string& key,
-             const std::string& where, std::vector<double>* out, int depth = 0) {
-  if (depth > 2)
-    throw ConfigError(where + ": '" + key + "' nests lists deeper than a matrix");
+void flatten(const YAML::Node& node, const std::string& key, const std::string& where,
+             std::vector<double>* out, int depth = 0) {
+  if (depth > 2) throw ConfigError(where + ": '" + key + "' nests lists deeper than a matrix");
   if (node.IsScalar()) {
     double v;
     try {
       v = node.as<double>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(where + ": '" + key + "' must be a number, got '" +
-                        node.Scalar() + "'");
+      throw ConfigError(where + ": '" + key + "' must be a number, got '" + node.Scalar() + "'");
     }
     out->push_back(v);
   } else if (node.IsSequence()) {
@@ -265,12 +256,9 @@ void flatten(const YAML::Node& node, const std::string& key,
 
 }  // namespace
 
-const nasmc_theta* theta_by_robot_name(const std::string& name) {
-  return robot_by_name(name);
-}
+const nasmc_theta* theta_by_robot_name(const std::string& name) { return robot_by_name(name); }
 
-std::string yaml_word(const YAML::Node& node, const std::string& key,
-                      const std::string& where) {
+std::string yaml_word(const YAML::Node& node, const std::string& key, const std::string& where) {
   if (!node || !node.IsScalar())
     throw ConfigError(where + ": '" + key + "' must be a single word or number");
   return node.Scalar();
@@ -281,8 +269,7 @@ std::vector<double> yaml_numbers(const YAML::Node& node, const std::string& key,
   std::vector<double> values;
   flatten(node, key, where, &values);
   for (double v : values)
-    if (!std::isfinite(v))
-      throw ConfigError(where + ": '" + key + "' must be finite");
+    if (!std::isfinite(v)) throw ConfigError(where + ": '" + key + "' must be finite");
   return values;
 }
 
@@ -300,17 +287,14 @@ void set_controller_setting(nasmc_settings* s, const std::string& key,
   const Entry* e = find(key);
   if (!e) throw ConfigError("unknown controller setting '" + key + "'");
   const int n = e->info.count;
-  if (!(static_cast<int>(values.size()) == n ||
-        (values.size() == 1 && n > 1))) {
+  if (!(static_cast<int>(values.size()) == n || (values.size() == 1 && n > 1))) {
     std::ostringstream msg;
     msg << "'" << key << "' takes " << n << " number" << (n > 1 ? "s" : "")
-        << (n > 1 ? " (or one for all)" : "") << ", got "
-        << values.size();
+        << (n > 1 ? " (or one for all)" : "") << ", got " << values.size();
     throw ConfigError(msg.str());
   }
   for (double v : values)
-    if (!std::isfinite(v))
-      throw ConfigError("'" + key + "' must be finite (got a NaN or inf)");
+    if (!std::isfinite(v)) throw ConfigError("'" + key + "' must be finite (got a NaN or inf)");
   void* field = e->field(s);
   switch (e->kind) {
     case Kind::Real: {
@@ -338,8 +322,7 @@ void set_controller_setting(nasmc_settings* s, const std::string& key,
   }
 }
 
-std::vector<double> get_controller_setting(const nasmc_settings& s,
-                                           const std::string& key) {
+std::vector<double> get_controller_setting(const nasmc_settings& s, const std::string& key) {
   const Entry* e = find(key);
   if (!e) throw ConfigError("unknown controller setting '" + key + "'");
   nasmc_settings copy = s;
@@ -347,71 +330,52 @@ std::vector<double> get_controller_setting(const nasmc_settings& s,
   std::vector<double> values;
   switch (e->kind) {
     case Kind::Real:
-      values.assign(static_cast<double*>(field),
-                    static_cast<double*>(field) + e->info.count);
+      values.assign(static_cast<double*>(field), static_cast<double*>(field) + e->info.count);
       break;
     case Kind::Flag:
-    case Kind::Delay:
-      values.push_back(*static_cast<int*>(field));
-      break;
-    case Kind::Seed:
-      values.push_back(static_cast<double>(*static_cast<uint64_t*>(field)));
-      break;
+    case Kind::Delay: values.push_back(*static_cast<int*>(field)); break;
+    case Kind::Seed: values.push_back(static_cast<double>(*static_cast<uint64_t*>(field))); break;
   }
   return values;
 }
 
-void set_controller_word(nasmc_settings* s, const std::string& key,
-                         const std::string& value) {
+void set_controller_word(nasmc_settings* s, const std::string& key, const std::string& value) {
   if (key == "controller") {
     const nasmc_controller_type t = nasmc_controller_type_from_name(value.c_str());
     if (t == NASMC_CONTROLLER_TYPE_COUNT)
-      throw ConfigError("'controller' must be one of " + controller_names() + " (got '" +
-                        value + "')");
+      throw ConfigError("'controller' must be one of " + controller_names() + " (got '" + value +
+                        "')");
     s->type = t;
   } else if (key == "adaptation.f_structure") {
-    if (value == "increment")
-      s->f_structure = NASMC_F_INCREMENT;
-    else if (value == "plain")
-      s->f_structure = NASMC_F_PLAIN;
-    else if (value == "relative")
-      s->f_structure = NASMC_F_RELATIVE;
+    if (value == "increment") s->f_structure = NASMC_F_INCREMENT;
+    else if (value == "plain") s->f_structure = NASMC_F_PLAIN;
+    else if (value == "relative") s->f_structure = NASMC_F_RELATIVE;
     else
       throw ConfigError("'adaptation.f_structure' must be increment, plain or relative (got '" +
                         value + "')");
   } else if (key == "adaptation.signal") {
-    if (value == "surface")
-      s->adaptation_signal = NASMC_ADAPT_SURFACE;
-    else if (value == "prediction")
-      s->adaptation_signal = NASMC_ADAPT_PREDICTION;
+    if (value == "surface") s->adaptation_signal = NASMC_ADAPT_SURFACE;
+    else if (value == "prediction") s->adaptation_signal = NASMC_ADAPT_PREDICTION;
     else
-      throw ConfigError("'adaptation.signal' must be surface or prediction (got '" +
-                        value + "')");
+      throw ConfigError("'adaptation.signal' must be surface or prediction (got '" + value + "')");
   } else if (key == "adaptation.law") {
-    if (value == "rls")
-      s->adaptation_law = NASMC_LAW_RLS;
-    else if (value == "gradient")
-      s->adaptation_law = NASMC_LAW_GRADIENT;
-    else
-      throw ConfigError("'adaptation.law' must be rls or gradient (got '" + value + "')");
+    if (value == "rls") s->adaptation_law = NASMC_LAW_RLS;
+    else if (value == "gradient") s->adaptation_law = NASMC_LAW_GRADIENT;
+    else throw ConfigError("'adaptation.law' must be rls or gradient (got '" + value + "')");
   } else if (key == "nominal.robot" || key == "oracle.robot" || key == "adaptive.robot") {
     const nasmc_theta* th = robot_by_name(value);
     if (!th)
-      throw ConfigError("'" + key + "' must be one of " + robot_names() + " (got '" +
-                        value + "')");
-    if (key == "nominal.robot")
-      s->nominal_theta = *th;
-    else if (key == "oracle.robot")
-      s->oracle_theta = *th;
-    else
-      s->adaptive_theta_init = *th;
+      throw ConfigError("'" + key + "' must be one of " + robot_names() + " (got '" + value + "')");
+    if (key == "nominal.robot") s->nominal_theta = *th;
+    else if (key == "oracle.robot") s->oracle_theta = *th;
+    else s->adaptive_theta_init = *th;
   } else {
     throw ConfigError("unknown controller setting '" + key + "'");
   }
 }
 
-static void apply_node(const YAML::Node& node, const std::string& prefix,
-                       nasmc_settings* s, const std::string& where) {
+static void apply_node(const YAML::Node& node, const std::string& prefix, nasmc_settings* s,
+                       const std::string& where) {
   if (!node.IsMap())
     throw ConfigError(where + ": '" + (prefix.empty() ? "controller settings" : prefix) +
                       "' must be a mapping");
@@ -447,8 +411,7 @@ static void apply_node(const YAML::Node& node, const std::string& prefix,
   }
 }
 
-void apply_controller_yaml(const YAML::Node& node, nasmc_settings* s,
-                           const std::string& where) {
+void apply_controller_yaml(const YAML::Node& node, nasmc_settings* s, const std::string& where) {
   if (!node || node.IsNull()) return;
   apply_node(node, "", s, where);
 }

@@ -11,8 +11,7 @@ nasmc_kappa nasmc_model_nominal(const nasmc_controller *c)
     return nasmc_kappa_from_theta(&c->settings.nominal_theta, c->settings.t0);
 }
 
-void nasmc_predict_known(const nasmc_controller *c, const nasmc_model_sample *m,
-                         double x_next[2])
+void nasmc_predict_known(const nasmc_controller *c, const nasmc_model_sample *m, double x_next[2])
 {
     const nasmc_kappa kappa = nasmc_law_of(c->settings.type)->known_model(c);
     double f[2], g[2];
@@ -28,8 +27,8 @@ void nasmc_speed_gain_known(const nasmc_controller *c, double g[2])
     nasmc_dynamics_g(&kappa, g);
 }
 
-static void command_pid(nasmc_controller *c, const nasmc_step_context *ctx,
-                        double u_raw[2], nasmc_output *out)
+static void command_pid(nasmc_controller *c, const nasmc_step_context *ctx, double u_raw[2],
+                        nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
@@ -39,8 +38,8 @@ static void command_pid(nasmc_controller *c, const nasmc_step_context *ctx,
          * the nominal channel th4, th6 ~ 1). */
         const double ep = -ctx->e[i];
         const double dep = st->have_prev ? (ep - st->e_p_prev[i]) / s->t0 : 0.0;
-        u_raw[i] = ctx->x_ref[i] + s->pid_kp[i] * ep +
-                   s->pid_ki[i] * st->e_sum[i] + s->pid_kd[i] * dep;
+        u_raw[i] =
+            ctx->x_ref[i] + s->pid_kp[i] * ep + s->pid_ki[i] * st->e_sum[i] + s->pid_kd[i] * dep;
     }
     (void)out;
 }
@@ -60,8 +59,7 @@ static void after_limit_pid(nasmc_controller *c, const nasmc_step_context *ctx,
 
 /* Regressor G = D(v, sigma) of v_ref = G theta, with
  * sigma = dv_c/dt + K (v_c - v) in place of the accelerations. */
-static void adaptive_regressor(const nasmc_settings *s,
-                               const nasmc_step_context *ctx,
+static void adaptive_regressor(const nasmc_settings *s, const nasmc_step_context *ctx,
                                double g[2][6])
 {
     const double u = ctx->x[0], w = ctx->x[1];
@@ -89,8 +87,8 @@ static nasmc_kappa model_adaptive(const nasmc_controller *c)
     return nasmc_kappa_from_theta(&th, c->settings.t0);
 }
 
-static void command_adaptive(nasmc_controller *c, const nasmc_step_context *ctx,
-                             double u_raw[2], nasmc_output *out)
+static void command_adaptive(nasmc_controller *c, const nasmc_step_context *ctx, double u_raw[2],
+                             nasmc_output *out)
 {
     double g[2][6];
     int i, j;
@@ -114,8 +112,7 @@ static void after_limit_adaptive(nasmc_controller *c, const nasmc_step_context *
     /* d theta/dt = Gamma (G^T (v_c - v) - L theta), Euler over T0 */
     for (j = 0; j < 6; ++j) {
         const double grad = g[0][j] * -ctx->e[0] + g[1][j] * -ctx->e[1];
-        th[j] += s->t0 * s->adaptive_gamma[j] *
-                 (grad - s->adaptive_leak[j] * th[j]);
+        th[j] += s->t0 * s->adaptive_gamma[j] * (grad - s->adaptive_leak[j] * th[j]);
     }
     /* th1, th2 are time constants: they must stay positive. An estimate
      * that overflowed starts again from the prior. */
@@ -126,8 +123,8 @@ static void after_limit_adaptive(nasmc_controller *c, const nasmc_step_context *
 }
 
 /* x_ref sent to the robot as it is. */
-static void command_kinematic(nasmc_controller *c, const nasmc_step_context *ctx,
-                              double u_raw[2], nasmc_output *out)
+static void command_kinematic(nasmc_controller *c, const nasmc_step_context *ctx, double u_raw[2],
+                              nasmc_output *out)
 {
     u_raw[0] = ctx->x_ref[0];
     u_raw[1] = ctx->x_ref[1];

@@ -75,8 +75,7 @@ static void nasmc_cache_init(nasmc_controller *c)
     for (i = 0; i < 2; ++i) c->cache.rho[i] = s->lambda[i] * s->t0 - 1.0;
     c->cache.inv_forgetting = 1.0 / s->rls_forgetting;
     for (n = 0; n < 2; ++n) {
-        for (i = 0; i < NASMC_RBF_INPUTS; ++i)
-            c->cache.inv_scale[n][i] = 1.0 / rbf[n]->scale[i];
+        for (i = 0; i < NASMC_RBF_INPUTS; ++i) c->cache.inv_scale[n][i] = 1.0 / rbf[n]->scale[i];
         for (i = 0; i < NASMC_NEURONS; ++i)
             c->cache.inv_width2[n][i] = 1.0 / (rbf[n]->width[i] * rbf[n]->width[i]);
     }
@@ -100,8 +99,7 @@ static void install_settings(nasmc_controller *c, const nasmc_settings *s)
     nasmc_cache_init(c);
 }
 
-nasmc_error nasmc_controller_init(nasmc_controller *c,
-                                  const nasmc_settings *s,
+nasmc_error nasmc_controller_init(nasmc_controller *c, const nasmc_settings *s,
                                   nasmc_error_info *info)
 {
     nasmc_error err;
@@ -144,8 +142,7 @@ static int same_limits(const nasmc_settings *a, const nasmc_settings *b)
 {
     int i;
     for (i = 0; i < 2; ++i)
-        if (a->max_speed[i] != b->max_speed[i] || a->max_accel[i] != b->max_accel[i])
-            return 0;
+        if (a->max_speed[i] != b->max_speed[i] || a->max_accel[i] != b->max_accel[i]) return 0;
     return a->delay_steps == b->delay_steps;
 }
 
@@ -163,8 +160,8 @@ static void keep_weights_in_bounds(nasmc_controller *c)
     }
 }
 
-static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s,
-                                   int limits_restart, nasmc_error_info *info)
+static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s, int limits_restart,
+                                   nasmc_error_info *info)
 {
     nasmc_error err = nasmc_settings_validate(s, info);
     if (err != NASMC_OK) return err;
@@ -173,8 +170,8 @@ static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s,
                           nasmc_controller_type_name(c->settings.type),
                           nasmc_controller_type_name(s->type));
     if (s->t0 != c->settings.t0)
-        return nasmc_fail(info, "sample_time %g -> %g needs nasmc_controller_init",
-                          c->settings.t0, s->t0);
+        return nasmc_fail(info, "sample_time %g -> %g needs nasmc_controller_init", c->settings.t0,
+                          s->t0);
     limits_restart = limits_restart || !same_limits(s, &c->settings);
     install_settings(c, s);
     keep_weights_in_bounds(c);
@@ -182,8 +179,7 @@ static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s,
     return NASMC_OK;
 }
 
-nasmc_error nasmc_controller_update_settings(nasmc_controller *c,
-                                             const nasmc_settings *s,
+nasmc_error nasmc_controller_update_settings(nasmc_controller *c, const nasmc_settings *s,
                                              nasmc_error_info *info)
 {
     if (!c) return null_argument(info, "controller");
@@ -191,10 +187,8 @@ nasmc_error nasmc_controller_update_settings(nasmc_controller *c,
     return change_settings(c, s, 0, info);
 }
 
-nasmc_error nasmc_controller_set_limits(nasmc_controller *c,
-                                        const double max_speed[2],
-                                        const double max_accel[2],
-                                        nasmc_error_info *info)
+nasmc_error nasmc_controller_set_limits(nasmc_controller *c, const double max_speed[2],
+                                        const double max_accel[2], nasmc_error_info *info)
 {
     nasmc_settings s;
     if (!c || !max_speed || !max_accel) return null_argument(info, "controller or limits");
@@ -216,19 +210,20 @@ static nasmc_error check_weight_rows(const double *w, double bound, const char *
         const double *row = w + i * NASMC_NEURONS;
         double norm;
         for (j = 0; j < NASMC_NEURONS; ++j)
-            if (!isfinite(row[j]))
-                return nasmc_fail(info, "%s[%d][%d] is not finite", name, i, j);
+            if (!isfinite(row[j])) return nasmc_fail(info, "%s[%d][%d] is not finite", name, i, j);
         norm = sqrt(nasmc_dot(row, row, NASMC_NEURONS));
         if (norm > bound * (1.0 + 1e-12))
-            return nasmc_fail(info, "%s row %d has norm %g, outside the projection bound %g "
-                              "of the settings", name, i, norm, bound);
+            return nasmc_fail(info,
+                              "%s row %d has norm %g, outside the projection bound %g "
+                              "of the settings",
+                              name, i, norm, bound);
     }
     return NASMC_OK;
 }
 
-nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
-                                         const double *w_f, const double w_g[2],
-                                         const double *w_delta, nasmc_error_info *info)
+nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons, const double *w_f,
+                                         const double w_g[2], const double *w_delta,
+                                         nasmc_error_info *info)
 {
     const nasmc_settings *s;
     nasmc_error err;
@@ -240,8 +235,10 @@ nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
                           NASMC_NEURONS);
     for (i = 0; i < 2; ++i)
         if (!(w_g[i] >= s->g_min && w_g[i] <= s->g_max))
-            return nasmc_fail(info, "g_hat outside [g_min, g_max] of the settings "
-                              "(g_hat[%d] = %g, range [%g, %g])", i, w_g[i], s->g_min, s->g_max);
+            return nasmc_fail(info,
+                              "g_hat outside [g_min, g_max] of the settings "
+                              "(g_hat[%d] = %g, range [%g, %g])",
+                              i, w_g[i], s->g_min, s->g_max);
     /* Weights trained under a larger bound lie outside this controller's
      * chi_W: they are another configuration's, not these. */
     err = check_weight_rows(w_f, s->bound_f, "W_f", info);
@@ -258,8 +255,7 @@ nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons,
     return NASMC_OK;
 }
 
-nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c,
-                                              const nasmc_theta *theta,
+nasmc_error nasmc_controller_set_oracle_theta(nasmc_controller *c, const nasmc_theta *theta,
                                               nasmc_error_info *info)
 {
     nasmc_error err;
@@ -281,9 +277,8 @@ void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[
 }
 
 static const char *const kStatusName[NASMC_STATUS_BIT_COUNT] = {
-    "input_rejected", "speed_limited", "accel_limited", "weights_projected",
-    "g_clamped", "adaptation_frozen", "ref_limited", "output_guarded",
-    "limit_observed", "governor_active"};
+    "input_rejected",    "speed_limited", "accel_limited",  "weights_projected", "g_clamped",
+    "adaptation_frozen", "ref_limited",   "output_guarded", "limit_observed",    "governor_active"};
 
 const char *nasmc_status_bit_name(int bit)
 {
@@ -313,9 +308,8 @@ static int input_plausible(const nasmc_controller *c, const nasmc_input *in)
 {
     const nasmc_settings *s = &c->settings;
     const int refs = in->ref_count == 0 ? 3 : in->ref_count;
-    return refs >= 3 && refs <= NASMC_REF_SAMPLES &&
-           all_finite(in->pose, 3) && all_finite(in->speed, 2) &&
-           all_finite(&in->ref[0][0], 2 * refs) &&
+    return refs >= 3 && refs <= NASMC_REF_SAMPLES && all_finite(in->pose, 3) &&
+           all_finite(in->speed, 2) && all_finite(&in->ref[0][0], 2 * refs) &&
            all_within(in->pose, 3, NASMC_MAX_COORDINATE) &&
            all_within(&in->ref[0][0], 2 * refs, NASMC_MAX_COORDINATE) &&
            fabs(in->speed[0]) <= NASMC_SPEED_PLAUSIBILITY * s->max_speed[0] &&
@@ -324,11 +318,9 @@ static int input_plausible(const nasmc_controller *c, const nasmc_input *in)
 
 static void weight_norms(const nasmc_state *st, nasmc_output *out)
 {
-    out->weight_norm_f =
-        sqrt(nasmc_dot(st->w_f[0], st->w_f[0], 2 * NASMC_NEURONS));
+    out->weight_norm_f = sqrt(nasmc_dot(st->w_f[0], st->w_f[0], 2 * NASMC_NEURONS));
     out->weight_norm_g = sqrt(nasmc_dot(st->w_g, st->w_g, 2));
-    out->weight_norm_delta =
-        sqrt(nasmc_dot(st->w_delta[0], st->w_delta[0], 2 * NASMC_NEURONS));
+    out->weight_norm_delta = sqrt(nasmc_dot(st->w_delta[0], st->w_delta[0], 2 * NASMC_NEURONS));
 }
 
 void nasmc_controller_notify_stopped(nasmc_controller *c)
@@ -388,8 +380,7 @@ static void reference_ahead(const nasmc_input *in, int j, double r[2])
 }
 
 /* Pose of the control point one sample on, eq. (1) without slip. */
-static void point_step(double a, double t0, const double p[3], const double x[2],
-                       double next[3])
+static void point_step(double a, double t0, const double p[3], const double x[2], double next[3])
 {
     const double cs = cos(p[2]), sn = sin(p[2]);
     next[0] = p[0] + t0 * (cs * x[0] - a * sn * x[1]);
@@ -400,8 +391,7 @@ static void point_step(double a, double t0, const double p[3], const double x[2]
 /* Gain and saturation of (3) for the robot as it is now: scaled by the
  * square root of the smallest of limit in effect / design_accel and the
  * law's g / design_gain, so the pose loop stays slower than the robot. */
-static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c,
-                                                  const nasmc_law *law)
+static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, const nasmc_law *law)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_kinematic_params kin = s->kinematic;
@@ -431,8 +421,8 @@ static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c,
 /* The speeds and the control point d samples ahead, rolled out from the
  * measurement with the law's model and the commands in flight v. */
 static void roll_out(const nasmc_controller *c, const nasmc_law *law, int d,
-                     double v[NASMC_MAX_DELAY_STEPS][2], double point[3],
-                     double x[2], double x_prev[2], double v_prev[2])
+                     double v[NASMC_MAX_DELAY_STEPS][2], double point[3], double x[2],
+                     double x_prev[2], double v_prev[2])
 {
     const nasmc_settings *s = &c->settings;
     int i, j;
@@ -480,16 +470,15 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
     reference_ahead(in, d, r0);
     reference_ahead(in, d + 1, r1);
     reference_ahead(in, d + 2, r2);
-    nasmc_kinematic_control_cs(&kin, point, cos(point[2]), sin(point[2]), r0, r1,
-                               ctx->x_ref, NULL);
+    nasmc_kinematic_control_cs(&kin, point, cos(point[2]), sin(point[2]), r0, r1, ctx->x_ref, NULL);
     point_step(s->a, s->t0, point, x_ahead, point_next);
-    nasmc_kinematic_control_cs(&kin, point_next, cos(point_next[2]),
-                               sin(point_next[2]), r1, r2, ctx->x_ref_next, NULL);
+    nasmc_kinematic_control_cs(&kin, point_next, cos(point_next[2]), sin(point_next[2]), r1, r2,
+                               ctx->x_ref_next, NULL);
 }
 
 /* x_ref within max_speed, e (5) and S (6) at k+d, and who may learn. */
-static void speed_error(const nasmc_controller *c, const nasmc_input *in,
-                        nasmc_step_context *ctx, nasmc_output *out)
+static void speed_error(const nasmc_controller *c, const nasmc_input *in, nasmc_step_context *ctx,
+                        nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     int i;
@@ -547,9 +536,8 @@ static void limit_command(const nasmc_controller *c, const nasmc_step_context *c
 }
 
 /* The memories of step k for step k+1, and the outputs of the context. */
-static void remember_step(nasmc_controller *c, const nasmc_law *law,
-                          const nasmc_input *in, const nasmc_step_context *ctx,
-                          const int clipped[2], nasmc_output *out)
+static void remember_step(nasmc_controller *c, const nasmc_law *law, const nasmc_input *in,
+                          const nasmc_step_context *ctx, const int clipped[2], nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
@@ -602,14 +590,13 @@ static void governor_step(nasmc_controller *c, int clipped, nasmc_output *out)
     if (st->reference_lag >= s->governor_max_lag && rate < 1.0) rate = 1.0;
     /* never ahead of time */
     if (rate > 1.0 + st->reference_lag / s->t0) rate = 1.0 + st->reference_lag / s->t0;
-    st->reference_lag = nasmc_clamp(st->reference_lag + (1.0 - rate) * s->t0, 0.0,
-                                    s->governor_max_lag);
+    st->reference_lag =
+        nasmc_clamp(st->reference_lag + (1.0 - rate) * s->t0, 0.0, s->governor_max_lag);
     st->reference_rate = rate;
     if (rate != 1.0 || st->reference_lag > 0.0) out->status |= NASMC_STATUS_GOVERNOR_ACTIVE;
 }
 
-void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in,
-                           nasmc_output *out)
+void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in, nasmc_output *out)
 {
     const nasmc_law *law;
     nasmc_step_context ctx;

@@ -72,14 +72,13 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
         fw->mismatch_run[i] = fw->keepup_run[i] = 0;
         fw->run_peak[i] = 0.0;
     }
-    if (c->settings.delay_steps != NASMC_DELAY_AUTO)
-        fw->delay = c->settings.delay_steps;
+    if (c->settings.delay_steps != NASMC_DELAY_AUTO) fw->delay = c->settings.delay_steps;
 }
 
 /* The firmware's clamps: rate from the previous applied command at the
  * limit in effect, then magnitude. *clamped is set when they changed u. */
-static double firmware_apply(const nasmc_controller *c, int i, double u,
-                             double previous, int *clamped)
+static double firmware_apply(const nasmc_controller *c, int i, double u, double previous,
+                             int *clamped)
 {
     const double step = c->state.fw.accel_limit[i] * c->settings.t0;
     const double lim = c->settings.max_speed[i];
@@ -89,8 +88,7 @@ static double firmware_apply(const nasmc_controller *c, int i, double u,
     return v;
 }
 
-int nasmc_firmware_in_flight(const nasmc_controller *c,
-                             double v[NASMC_MAX_DELAY_STEPS][2])
+int nasmc_firmware_in_flight(const nasmc_controller *c, double v[NASMC_MAX_DELAY_STEPS][2])
 {
     const nasmc_firmware_state *fw = &c->state.fw;
     const int d = fw->delay;
@@ -145,7 +143,8 @@ int nasmc_firmware_lagging(const nasmc_controller *c, int channel)
 static void push_history(nasmc_firmware_state *fw, const double x[2])
 {
     int j, i;
-    for (i = 0; i < 2; ++i) fw->x_hist[NASMC_DETECT_WINDOW + 1][i] = fw->x_hist[NASMC_DETECT_WINDOW][i];
+    for (i = 0; i < 2; ++i)
+        fw->x_hist[NASMC_DETECT_WINDOW + 1][i] = fw->x_hist[NASMC_DETECT_WINDOW][i];
     for (j = NASMC_DETECT_WINDOW; j > 0; --j)
         for (i = 0; i < 2; ++i) {
             fw->x_hist[j][i] = fw->x_hist[j - 1][i];
@@ -181,12 +180,12 @@ static void detect_limits(nasmc_controller *c)
         /* a firmware ramp holds the acceleration flat; a first-order lag
          * lets it grow towards the command's */
         const int flat = fabs(a_meas) <= DETECT_FLAT * fabs(a_meas_before) + 0.05 * limit;
-        const int lagging = ramping && a_meas * a_cmd >= 0.0 &&
-                            fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat;
+        const int lagging =
+            ramping && a_meas * a_cmd >= 0.0 && fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat;
         /* the robot follows a ramp at the limit: the firmware may allow
          * more (one DETECT_MARGIN below the limit would fail this) */
-        const int keeping_up = fabs(a_cmd) >= 0.9 * limit &&
-                               fabs(a_meas) >= KEEPUP_SHARE * limit && a_meas * a_cmd > 0.0;
+        const int keeping_up = fabs(a_cmd) >= 0.9 * limit && fabs(a_meas) >= KEEPUP_SHARE * limit &&
+                               a_meas * a_cmd > 0.0;
         fw->lagging_now[i] = lagging || (ramping && a_meas * a_cmd < 0.0);
         if (lagging) {
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
@@ -255,8 +254,7 @@ static void estimate_delay(nasmc_controller *c)
     }
     /* while the robot does not follow the firmware model, no candidate
      * can be judged */
-    if (s->delay_steps != NASMC_DELAY_AUTO || fw->lagging_now[0] || fw->lagging_now[1])
-        return;
+    if (s->delay_steps != NASMC_DELAY_AUTO || fw->lagging_now[0] || fw->lagging_now[1]) return;
     for (j = 1; j <= NASMC_MAX_DELAY_STEPS; ++j)
         if (fw->cand_residual[j] < fw->cand_residual[best]) best = j;
     if (best == fw->delay) {
@@ -291,8 +289,7 @@ void nasmc_firmware_observe(nasmc_controller *c, const double x[2], int learn[2]
         /* After a stop of unknown length the firmware's setpoint is best
          * known from the speed it drives: the history restarts there. */
         for (i = 0; i < 2; ++i) {
-            fw->applied[i] = nasmc_clamp(x[i], -c->settings.max_speed[i],
-                                         c->settings.max_speed[i]);
+            fw->applied[i] = nasmc_clamp(x[i], -c->settings.max_speed[i], c->settings.max_speed[i]);
             for (j = 0; j <= NASMC_DETECT_WINDOW + 1; ++j) fw->x_hist[j][i] = x[i];
             for (j = 0; j <= NASMC_DETECT_WINDOW; ++j) {
                 fw->v_hist[j][i] = fw->applied[i];

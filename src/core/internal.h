@@ -7,16 +7,16 @@
 /* What every law gets: the state d samples ahead (the measured one when
  * d = 0) and both speed references. */
 typedef struct {
-    const double *x;    /* x(k+d), predicted */
-    double x_prev[2];   /* x(k+d-1) */
-    double v_prev[2];   /* v(k+d-1): the command applied just before u(k) */
-    double x_ref[2];    /* x_ref(k), within max_speed */
-    double x_ref_next[2]; /* x_ref(k+1), within max_speed */
-    double e[2];        /* x(k) - x_ref(k) */
-    double s[2];        /* S(k) of (6); the sliding laws' only */
-    int freeze;         /* no adaptation this step */
-    int learn[2];       /* the sample x(k) may teach that channel */
-    double x_meas[2];   /* x(k) as measured */
+    const double *x;       /* x(k+d), predicted */
+    double x_prev[2];      /* x(k+d-1) */
+    double v_prev[2];      /* v(k+d-1): the command applied just before u(k) */
+    double x_ref[2];       /* x_ref(k), within max_speed */
+    double x_ref_next[2];  /* x_ref(k+1), within max_speed */
+    double e[2];           /* x(k) - x_ref(k) */
+    double s[2];           /* S(k) of (6); the sliding laws' only */
+    int freeze;            /* no adaptation this step */
+    int learn[2];          /* the sample x(k) may teach that channel */
+    double x_meas[2];      /* x(k) as measured */
     double x_meas_prev[2]; /* x(k-1) */
     double v_meas_prev[2]; /* v(k-1): the command that produced x(k) */
 } nasmc_step_context;
@@ -36,20 +36,17 @@ typedef struct {
      * adaptive); NULL when it is learned (NA-SMC). */
     nasmc_kappa (*known_model)(const nasmc_controller *c);
     /* x(j+1) of the law's model: the rollout across the delay. */
-    void (*predict)(const nasmc_controller *c, const nasmc_model_sample *m,
-                    double x_next[2]);
+    void (*predict)(const nasmc_controller *c, const nasmc_model_sample *m, double x_next[2]);
     /* g of the law's model per channel: the kinematic gains scale by it. */
     void (*speed_gain)(const nasmc_controller *c, double g[2]);
     /* Learning from x(k) before the command; 1 when the weights moved. */
-    int (*adapt)(nasmc_controller *c, const nasmc_step_context *ctx,
-                 nasmc_output *out);
+    int (*adapt)(nasmc_controller *c, const nasmc_step_context *ctx, nasmc_output *out);
     /* The unlimited command; the caller limits it. */
-    void (*command)(nasmc_controller *c, const nasmc_step_context *ctx,
-                    double u_raw[2], nasmc_output *out);
+    void (*command)(nasmc_controller *c, const nasmc_step_context *ctx, double u_raw[2],
+                    nasmc_output *out);
     /* Learning that needs the limited command (PID integral, adaptive
      * estimate). */
-    void (*after_limit)(nasmc_controller *c, const nasmc_step_context *ctx,
-                        const int clipped[2]);
+    void (*after_limit)(nasmc_controller *c, const nasmc_step_context *ctx, const int clipped[2]);
     /* After the command went out: the prediction the next adapt checks. */
     void (*after_commit)(nasmc_controller *c, const double x[2]);
     int own_integral; /* keeps e_sum itself (PID): the step does not */
@@ -64,8 +61,7 @@ extern const nasmc_law nasmc_law_nasmc, nasmc_law_smc, nasmc_law_oracle;
 extern const nasmc_law nasmc_law_pid, nasmc_law_kinematic, nasmc_law_adaptive;
 
 /* Shared by the laws with a known model: (2) with that model. */
-void nasmc_predict_known(const nasmc_controller *c, const nasmc_model_sample *m,
-                         double x_next[2]);
+void nasmc_predict_known(const nasmc_controller *c, const nasmc_model_sample *m, double x_next[2]);
 void nasmc_speed_gain_known(const nasmc_controller *c, double g[2]);
 nasmc_kappa nasmc_model_nominal(const nasmc_controller *c);
 
@@ -98,8 +94,7 @@ void nasmc_firmware_limits_changed(nasmc_controller *c);
 void nasmc_firmware_observe(nasmc_controller *c, const double x[2], int learn[2]);
 /* v(k+j), j = 0..d-1: the commands in flight as the firmware will apply
  * them. Returns d. */
-int nasmc_firmware_in_flight(const nasmc_controller *c,
-                             double v[NASMC_MAX_DELAY_STEPS][2]);
+int nasmc_firmware_in_flight(const nasmc_controller *c, double v[NASMC_MAX_DELAY_STEPS][2]);
 /* u(k) was sent: advances the model to v(k). */
 void nasmc_firmware_commit(nasmc_controller *c, const double u[2]);
 /* The robot was sent zero for an unknown time. */
@@ -108,18 +103,14 @@ void nasmc_firmware_stopped(nasmc_controller *c);
 int nasmc_firmware_lagging(const nasmc_controller *c, int channel);
 
 /* (14) with the reciprocals of scale and sigma^2 precomputed. */
-void nasmc_rbf_eval_cached(const nasmc_rbf *rbf,
-                           const double inv_scale[NASMC_RBF_INPUTS],
+void nasmc_rbf_eval_cached(const nasmc_rbf *rbf, const double inv_scale[NASMC_RBF_INPUTS],
                            const double inv_width2[NASMC_NEURONS],
-                           const double in[NASMC_RBF_INPUTS],
-                           double out[NASMC_NEURONS]);
+                           const double in[NASMC_RBF_INPUTS], double out[NASMC_NEURONS]);
 
 /* (3) with cos and sin of the heading already known (the step needs them
  * several times per sample). */
-void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p,
-                                const double point[3], double c, double s,
-                                const double ref_now[2],
-                                const double ref_next[2], double x_ref[2],
-                                double pose_error[2]);
+void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p, const double point[3], double c,
+                                double s, const double ref_now[2], const double ref_next[2],
+                                double x_ref[2], double pose_error[2]);
 
 #endif /* NASMC_INTERNAL_H */

@@ -17,11 +17,9 @@ static double fast_tanh(double x)
     return t / (t + 2.0);
 }
 
-void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p,
-                                const double point[3], double c, double s,
-                                const double ref_now[2],
-                                const double ref_next[2], double x_ref[2],
-                                double pose_error[2])
+void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p, const double point[3], double c,
+                                double s, const double ref_now[2], const double ref_next[2],
+                                double x_ref[2], double pose_error[2])
 {
     double err[2], v[2];
     int i;
@@ -40,11 +38,10 @@ void nasmc_kinematic_control_cs(const nasmc_kinematic_params *p,
     }
 }
 
-void nasmc_kinematic_control(const nasmc_kinematic_params *p,
-                             const double point[3], const double ref_now[2],
-                             const double ref_next[2], double x_ref[2],
+void nasmc_kinematic_control(const nasmc_kinematic_params *p, const double point[3],
+                             const double ref_now[2], const double ref_next[2], double x_ref[2],
                              double pose_error[2])
 {
-    nasmc_kinematic_control_cs(p, point, cos(point[2]), sin(point[2]), ref_now,
-                               ref_next, x_ref, pose_error);
+    nasmc_kinematic_control_cs(p, point, cos(point[2]), sin(point[2]), ref_now, ref_next, x_ref,
+                               pose_error);
 }

@@ -12,9 +12,9 @@ static const nasmc_theta kRobotTheta[NASMC_ROBOT_COUNT] = {
     {{0.2183, 0.1918, -0.0050, 0.9993, -0.0279, 1.0142}},
 };
 
-static const char *const kRobotName[NASMC_ROBOT_COUNT] = {
-    "p2_with_computer", "p2_without_computer", "p3dx_with_laser",
-    "p3dx_without_laser", "p3dx_second_id"};
+static const char *const kRobotName[NASMC_ROBOT_COUNT] = {"p2_with_computer", "p2_without_computer",
+                                                          "p3dx_with_laser", "p3dx_without_laser",
+                                                          "p3dx_second_id"};
 
 const nasmc_theta *nasmc_robot_theta(nasmc_robot_id id)
 {
@@ -41,8 +41,7 @@ nasmc_kappa nasmc_kappa_from_theta(const nasmc_theta *theta, double t0)
     return k;
 }
 
-void nasmc_dynamics_f(const nasmc_kappa *kappa, const double x[2],
-                      double f_out[2])
+void nasmc_dynamics_f(const nasmc_kappa *kappa, const double x[2], double f_out[2])
 {
     const double *k = kappa->kappa;
     f_out[0] = (k[2] * x[1] * x[1] + k[3] * x[0]) / k[0];
@@ -55,9 +54,8 @@ void nasmc_dynamics_g(const nasmc_kappa *kappa, double g_out[2])
     g_out[1] = 1.0 / kappa->kappa[1];
 }
 
-void nasmc_dynamics_step(const nasmc_kappa *kappa, const double x[2],
-                         const double u[2], const double delta_x[2],
-                         double x_next[2])
+void nasmc_dynamics_step(const nasmc_kappa *kappa, const double x[2], const double u[2],
+                         const double delta_x[2], double x_next[2])
 {
     double f[2], g[2];
     nasmc_dynamics_f(kappa, x, f);
@@ -66,21 +64,17 @@ void nasmc_dynamics_step(const nasmc_kappa *kappa, const double x[2],
     x_next[1] = f[1] + g[1] * u[1] + (delta_x ? delta_x[1] : 0.0);
 }
 
-void nasmc_kinematics_step(const double pose[3], const double x[2],
-                           double a, double t0, const double delta_r[2],
-                           double pose_next[3])
+void nasmc_kinematics_step(const double pose[3], const double x[2], double a, double t0,
+                           const double delta_r[2], double pose_next[3])
 {
     const double c = cos(pose[2]), s = sin(pose[2]);
     const double psi = pose[2];
-    pose_next[0] = pose[0] + t0 * (c * x[0] - a * s * x[1]) +
-                   (delta_r ? delta_r[0] : 0.0);
-    pose_next[1] = pose[1] + t0 * (s * x[0] + a * c * x[1]) +
-                   (delta_r ? delta_r[1] : 0.0);
+    pose_next[0] = pose[0] + t0 * (c * x[0] - a * s * x[1]) + (delta_r ? delta_r[0] : 0.0);
+    pose_next[1] = pose[1] + t0 * (s * x[0] + a * c * x[1]) + (delta_r ? delta_r[1] : 0.0);
     pose_next[2] = psi + t0 * x[1];
 }
 
-void nasmc_base_to_control_point(const double base[3], double a,
-                                 double point[3])
+void nasmc_base_to_control_point(const double base[3], double a, double point[3])
 {
     const double psi = base[2];
     point[0] = base[0] + a * cos(psi);
@@ -88,8 +82,7 @@ void nasmc_base_to_control_point(const double base[3], double a,
     point[2] = psi;
 }
 
-void nasmc_control_point_to_base(const double point[3], double a,
-                                 double base[3])
+void nasmc_control_point_to_base(const double point[3], double a, double base[3])
 {
     const double psi = point[2];
     base[0] = point[0] - a * cos(psi);

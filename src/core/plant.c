@@ -45,8 +45,7 @@ static int fail(char *message, int len, const char *text)
     return -1;
 }
 
-int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s,
-                     char *message, int message_len)
+int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s, char *message, int message_len)
 {
     int i, j;
     if (!p || !s) return fail(message, message_len, "plant or settings is NULL");
@@ -57,8 +56,7 @@ int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s,
         return fail(message, message_len, "plant.theta[0..1] (th1, th2) must be > 0");
     if (!(isfinite(s->t0) && s->t0 > 0.0))
         return fail(message, message_len, "sample_time must be > 0");
-    if (!(isfinite(s->a) && s->a > 0.0))
-        return fail(message, message_len, "plant.a must be > 0");
+    if (!(isfinite(s->a) && s->a > 0.0)) return fail(message, message_len, "plant.a must be > 0");
     for (i = 0; i < 3; ++i)
         if (!isfinite(s->initial_pose[i]))
             return fail(message, message_len, "initial_pose must be finite");
@@ -88,8 +86,7 @@ int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s,
             return fail(message, message_len,
                         "plant.load_changes: times must be >= 0 and in order");
         for (j = 0; j < 6; ++j)
-            if (!isfinite(lc->theta_scale[j]) ||
-                (j < 2 && !(lc->theta_scale[j] > 0.0)))
+            if (!isfinite(lc->theta_scale[j]) || (j < 2 && !(lc->theta_scale[j] > 0.0)))
                 return fail(message, message_len,
                             "plant.load_changes: theta_scale must be finite, "
                             "th1 and th2 scales > 0");
@@ -117,8 +114,7 @@ static void apply_load_changes(nasmc_plant *p)
            s->load_changes[p->next_load_change].time <= now + 1e-9) {
         const nasmc_load_change *lc = &s->load_changes[p->next_load_change];
         int j;
-        for (j = 0; j < 6; ++j)
-            p->theta_now.theta[j] = s->theta.theta[j] * lc->theta_scale[j];
+        for (j = 0; j < 6; ++j) p->theta_now.theta[j] = s->theta.theta[j] * lc->theta_scale[j];
         p->kappa_now = nasmc_kappa_from_theta(&p->theta_now, s->t0);
         p->next_load_change++;
     }
@@ -154,8 +150,7 @@ void nasmc_plant_step(nasmc_plant *p, const double command[2])
     /* 3-4. eq. (2) and eq. (1) with the disturbances */
     for (i = 0; i < 2; ++i) {
         dx[i] = s->speed_bias[i];
-        if (s->speed_noise_std[i] > 0.0)
-            dx[i] += s->speed_noise_std[i] * nasmc_rng_normal(&p->rng);
+        if (s->speed_noise_std[i] > 0.0) dx[i] += s->speed_noise_std[i] * nasmc_rng_normal(&p->rng);
         dr[i] = s->slip_std > 0.0 ? s->slip_std * nasmc_rng_normal(&p->rng) : 0.0;
     }
     nasmc_dynamics_step(&p->kappa_now, p->speed, p->applied, dx, speed_next);

@@ -3,11 +3,9 @@
 
 #include "internal.h"
 
-void nasmc_rbf_eval_cached(const nasmc_rbf *rbf,
-                           const double inv_scale[NASMC_RBF_INPUTS],
+void nasmc_rbf_eval_cached(const nasmc_rbf *rbf, const double inv_scale[NASMC_RBF_INPUTS],
                            const double inv_width2[NASMC_NEURONS],
-                           const double in[NASMC_RBF_INPUTS],
-                           double out[NASMC_NEURONS])
+                           const double in[NASMC_RBF_INPUTS], double out[NASMC_NEURONS])
 {
     double z[NASMC_RBF_INPUTS];
     int i, j;
@@ -31,7 +29,6 @@ void nasmc_rbf_eval(const nasmc_rbf *rbf, const double in[NASMC_RBF_INPUTS],
     double inv_scale[NASMC_RBF_INPUTS], inv_width2[NASMC_NEURONS];
     int i;
     for (i = 0; i < NASMC_RBF_INPUTS; ++i) inv_scale[i] = 1.0 / rbf->scale[i];
-    for (i = 0; i < NASMC_NEURONS; ++i)
-        inv_width2[i] = 1.0 / (rbf->width[i] * rbf->width[i]);
+    for (i = 0; i < NASMC_NEURONS; ++i) inv_width2[i] = 1.0 / (rbf->width[i] * rbf->width[i]);
     nasmc_rbf_eval_cached(rbf, inv_scale, inv_width2, in, out);
 }

@@ -40,8 +40,7 @@ static void default_rbf_diagonal(nasmc_rbf *rbf, const double scale[NASMC_RBF_IN
  * separate f1 (mostly in x1) from f2 (mostly in x2). On the diagonal they
  * only move together, and the least squares residual on the lemniscate
  * stays ~10x the noise. */
-static void default_rbf_star(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS],
-                             double width)
+static void default_rbf_star(nasmc_rbf *rbf, const double scale[NASMC_RBF_INPUTS], double width)
 {
     int i, j;
     for (i = 0; i < NASMC_RBF_INPUTS; ++i) rbf->scale[i] = scale[i];
@@ -107,10 +106,10 @@ static void default_adaptation(nasmc_settings *s)
     /* u(k-1) enters phi on a scale 30 times its range: it stays an input
      * of (14), but phi hardly moves with it, so that the fit gives the
      * response to the command to g_hat (see config/nasmc.yaml). */
-    static const double kSpeedScale[NASMC_RBF_INPUTS] = {
-        0.75, 1.745, 0.75, 1.745, 0.75, 1.745, 22.5, 52.35};
-    static const double kSurfaceScale[NASMC_RBF_INPUTS] = {
-        0.1, 0.3, 0.1, 0.3, 0.75, 1.745, 0.75, 1.745};
+    static const double kSpeedScale[NASMC_RBF_INPUTS] = {0.75, 1.745, 0.75, 1.745,
+                                                         0.75, 1.745, 22.5, 52.35};
+    static const double kSurfaceScale[NASMC_RBF_INPUTS] = {0.1,  0.3,   0.1,  0.3,
+                                                           0.75, 1.745, 0.75, 1.745};
     s->f_structure = NASMC_F_RELATIVE;
     s->adaptation_signal = NASMC_ADAPT_SURFACE;
     s->adaptation_law = NASMC_LAW_RLS;
@@ -139,10 +138,8 @@ static void default_peers(nasmc_settings *s)
 {
     const nasmc_theta *nominal = nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
     int i;
-    nasmc_pid_tune_imc(nominal->theta[0], nominal->theta[3], 0.3,
-                       &s->pid_kp[0], &s->pid_ki[0]);
-    nasmc_pid_tune_imc(nominal->theta[1], nominal->theta[5], 0.3,
-                       &s->pid_kp[1], &s->pid_ki[1]);
+    nasmc_pid_tune_imc(nominal->theta[0], nominal->theta[3], 0.3, &s->pid_kp[0], &s->pid_ki[0]);
+    nasmc_pid_tune_imc(nominal->theta[1], nominal->theta[5], 0.3, &s->pid_kp[1], &s->pid_ki[1]);
     s->pid_kd[0] = s->pid_kd[1] = 0.0;
 
     s->nominal_theta = *nominal;
@@ -165,8 +162,7 @@ void nasmc_settings_default(nasmc_settings *s)
     default_peers(s);
 }
 
-void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp,
-                        double *ki)
+void nasmc_pid_tune_imc(double th_a, double th_b, double tau_c, double *kp, double *ki)
 {
     /* Channel th_a dx/dt = -th_b x + u is K/(tau s + 1) with K = 1/th_b,
      * tau = th_a/th_b; IMC PI for a first-order lag: kp = tau/(K tau_c),
@@ -188,26 +184,33 @@ nasmc_error nasmc_fail(nasmc_error_info *info, const char *fmt, ...)
 }
 
 /* Checks lo < v < hi (or <= when the bound is inclusive). */
-#define REQUIRE(cond, ...) \
-    do { if (!(cond)) return nasmc_fail(info, __VA_ARGS__); } while (0)
+#define REQUIRE(cond, ...)                                                                         \
+    do {                                                                                           \
+        if (!(cond)) return nasmc_fail(info, __VA_ARGS__);                                         \
+    } while (0)
 
-static int finite_positive(double v) { return isfinite(v) && v > 0.0; }
-static int finite_nonneg(double v) { return isfinite(v) && v >= 0.0; }
-static int in_range(double v, double lo, double hi) { return v >= lo && v <= hi; }
+static int finite_positive(double v)
+{
+    return isfinite(v) && v > 0.0;
+}
+static int finite_nonneg(double v)
+{
+    return isfinite(v) && v >= 0.0;
+}
+static int in_range(double v, double lo, double hi)
+{
+    return v >= lo && v <= hi;
+}
 
-static nasmc_error validate_rbf(const nasmc_rbf *rbf, const char *name,
-                                nasmc_error_info *info)
+static nasmc_error validate_rbf(const nasmc_rbf *rbf, const char *name, nasmc_error_info *info)
 {
     int i, j;
     for (i = 0; i < NASMC_RBF_INPUTS; ++i)
-        REQUIRE(finite_positive(rbf->scale[i]) && rbf->scale[i] >= 1e-6 &&
-                    rbf->scale[i] <= 1e6,
-                "%s.scale[%d] must be in [1e-6, 1e6] (got %g)", name, i,
-                rbf->scale[i]);
+        REQUIRE(finite_positive(rbf->scale[i]) && rbf->scale[i] >= 1e-6 && rbf->scale[i] <= 1e6,
+                "%s.scale[%d] must be in [1e-6, 1e6] (got %g)", name, i, rbf->scale[i]);
     for (j = 0; j < NASMC_NEURONS; ++j) {
-        REQUIRE(in_range(rbf->width[j], 1e-3, 1e6),
-                "%s.width[%d] must be in [1e-3, 1e6] (got %g)", name, j,
-                rbf->width[j]);
+        REQUIRE(in_range(rbf->width[j], 1e-3, 1e6), "%s.width[%d] must be in [1e-3, 1e6] (got %g)",
+                name, j, rbf->width[j]);
         for (i = 0; i < NASMC_RBF_INPUTS; ++i)
             REQUIRE(in_range(rbf->centre[j][i], -1e6, 1e6),
                     "%s.centres[%d][%d] must be in [-1e6, 1e6]", name, j, i);
@@ -215,13 +218,12 @@ static nasmc_error validate_rbf(const nasmc_rbf *rbf, const char *name,
     return NASMC_OK;
 }
 
-nasmc_error nasmc_theta_validate(const nasmc_theta *theta, const char *name,
-                                 nasmc_error_info *info)
+nasmc_error nasmc_theta_validate(const nasmc_theta *theta, const char *name, nasmc_error_info *info)
 {
     int i;
     for (i = 0; i < 6; ++i)
-        REQUIRE(in_range(theta->theta[i], -100.0, 100.0),
-                "%s[%d] must be in [-100, 100] (got %g)", name, i, theta->theta[i]);
+        REQUIRE(in_range(theta->theta[i], -100.0, 100.0), "%s[%d] must be in [-100, 100] (got %g)",
+                name, i, theta->theta[i]);
     REQUIRE(theta->theta[0] >= 1e-3 && theta->theta[1] >= 1e-3,
             "%s[0] and [1] (th1, th2) must be >= 1e-3 s", name);
     return NASMC_OK;
@@ -246,10 +248,8 @@ static nasmc_error validate_loop(const nasmc_settings *s, nasmc_error_info *info
     for (i = 0; i < 2; ++i) {
         REQUIRE(isfinite(s->kinematic.gain[i]) && s->kinematic.gain[i] > 0.0 &&
                     s->kinematic.gain[i] <= 1.0,
-                "kinematic.gain[%d] must be in (0, 1] (got %g)", i,
-                s->kinematic.gain[i]);
-        REQUIRE(finite_positive(s->kinematic.saturation[i]) &&
-                    s->kinematic.saturation[i] <= 100.0,
+                "kinematic.gain[%d] must be in (0, 1] (got %g)", i, s->kinematic.gain[i]);
+        REQUIRE(finite_positive(s->kinematic.saturation[i]) && s->kinematic.saturation[i] <= 100.0,
                 "kinematic.saturation[%d] must be in (0, 100] m (got %g)", i,
                 s->kinematic.saturation[i]);
         REQUIRE(finite_positive(s->kinematic_design_accel[i]) &&
@@ -268,8 +268,8 @@ static nasmc_error validate_loop(const nasmc_settings *s, nasmc_error_info *info
                 (s->delay_steps >= 0 && s->delay_steps <= NASMC_MAX_DELAY_STEPS),
             "delay_steps must be auto or in [0, %d] (got %d)", NASMC_MAX_DELAY_STEPS,
             s->delay_steps);
-    REQUIRE(s->detect_limits == 0 || s->detect_limits == 1,
-            "limits.detect must be 0 or 1 (got %d)", s->detect_limits);
+    REQUIRE(s->detect_limits == 0 || s->detect_limits == 1, "limits.detect must be 0 or 1 (got %d)",
+            s->detect_limits);
     REQUIRE(s->governor_enabled == 0 || s->governor_enabled == 1,
             "governor.enabled must be 0 or 1 (got %d)", s->governor_enabled);
     REQUIRE(isfinite(s->governor_min_rate) && s->governor_min_rate >= 0.05 &&
@@ -291,23 +291,20 @@ static nasmc_error validate_sliding(const nasmc_settings *s, nasmc_error_info *i
     int i;
     for (i = 0; i < 2; ++i) {
         REQUIRE(finite_nonneg(s->lambda[i]) && s->lambda[i] * s->t0 <= 1.0,
-                "sliding.lambda[%d] must be >= 0 with lambda*T0 <= 1 (got %g)",
-                i, s->lambda[i]);
+                "sliding.lambda[%d] must be >= 0 with lambda*T0 <= 1 (got %g)", i, s->lambda[i]);
         REQUIRE(finite_positive(s->alpha[i]) && s->alpha[i] * s->t0 <= 1.0,
-                "sliding.alpha[%d] must be > 0 with alpha*T0 <= 1 (got %g)", i,
-                s->alpha[i]);
-        REQUIRE(in_range(s->eta[i], 0.0, 1e3),
-                "sliding.eta[%d] must be in [0, 1e3] (got %g)", i, s->eta[i]);
+                "sliding.alpha[%d] must be > 0 with alpha*T0 <= 1 (got %g)", i, s->alpha[i]);
+        REQUIRE(in_range(s->eta[i], 0.0, 1e3), "sliding.eta[%d] must be in [0, 1e3] (got %g)", i,
+                s->eta[i]);
         REQUIRE(in_range(s->boundary_layer[i], 0.0, 1e3),
-                "sliding.boundary_layer[%d] must be in [0, 1e3] (got %g)", i,
-                s->boundary_layer[i]);
+                "sliding.boundary_layer[%d] must be in [0, 1e3] (got %g)", i, s->boundary_layer[i]);
         REQUIRE(finite_positive(s->robust_max[i]) && s->robust_max[i] <= 1e3,
                 "robust.max[%d] must be in (0, 1e3] (got %g)", i, s->robust_max[i]);
     }
     REQUIRE(s->robust_enabled == 0 || s->robust_enabled == 1,
             "robust.enabled must be 0 or 1 (got %d)", s->robust_enabled);
-    REQUIRE(in_range(s->robust_alpha0, 0.0, 1e3),
-            "robust.alpha0 must be in [0, 1e3] (got %g)", s->robust_alpha0);
+    REQUIRE(in_range(s->robust_alpha0, 0.0, 1e3), "robust.alpha0 must be in [0, 1e3] (got %g)",
+            s->robust_alpha0);
     REQUIRE(isfinite(s->robust_gain) && s->robust_gain > 0.0 && s->robust_gain <= 1.0,
             "robust.gain must be in (0, 1] (got %g)", s->robust_gain);
     return NASMC_OK;
@@ -318,15 +315,14 @@ static nasmc_error validate_adaptation(const nasmc_settings *s, nasmc_error_info
 {
     nasmc_error err;
     int i;
-    REQUIRE(in_range(s->g_min, 1e-3, 1e3),
-            "projection.g_min must be in [1e-3, 1e3] (got %g)", s->g_min);
-    REQUIRE(in_range(s->g_max, s->g_min, 1e3) && s->g_max > s->g_min,
-            "projection.g_max must be in (g_min, 1e3] (got %g, g_min %g)", s->g_max,
+    REQUIRE(in_range(s->g_min, 1e-3, 1e3), "projection.g_min must be in [1e-3, 1e3] (got %g)",
             s->g_min);
+    REQUIRE(in_range(s->g_max, s->g_min, 1e3) && s->g_max > s->g_min,
+            "projection.g_max must be in (g_min, 1e3] (got %g, g_min %g)", s->g_max, s->g_min);
     for (i = 0; i < 2; ++i)
         REQUIRE(in_range(s->g_init[i], s->g_min, s->g_max),
-                "adaptation.g_init[%d] must be in [g_min, g_max] = [%g, %g] (got %g)", i,
-                s->g_min, s->g_max, s->g_init[i]);
+                "adaptation.g_init[%d] must be in [g_min, g_max] = [%g, %g] (got %g)", i, s->g_min,
+                s->g_max, s->g_init[i]);
     REQUIRE(s->f_structure == NASMC_F_INCREMENT || s->f_structure == NASMC_F_PLAIN ||
                 s->f_structure == NASMC_F_RELATIVE,
             "f_structure %d is unknown", (int)s->f_structure);
@@ -335,8 +331,8 @@ static nasmc_error validate_adaptation(const nasmc_settings *s, nasmc_error_info
             "adaptation.signal %d is unknown", (int)s->adaptation_signal);
     REQUIRE(s->adaptation_law == NASMC_LAW_GRADIENT || s->adaptation_law == NASMC_LAW_RLS,
             "adaptation.law %d is unknown", (int)s->adaptation_law);
-    REQUIRE(in_range(s->leakage, 0.0, 0.1),
-            "adaptation.leakage must be in [0, 0.1] (got %g)", s->leakage);
+    REQUIRE(in_range(s->leakage, 0.0, 0.1), "adaptation.leakage must be in [0, 0.1] (got %g)",
+            s->leakage);
     /* mu < 0.5 forgets within two samples: no longer a fit. */
     REQUIRE(in_range(s->rls_forgetting, 0.5, 1.0),
             "adaptation.rls_forgetting must be in [0.5, 1] (got %g)", s->rls_forgetting);
@@ -348,21 +344,22 @@ static nasmc_error validate_adaptation(const nasmc_settings *s, nasmc_error_info
                 s->rls_max_trace >= NASMC_RLS_PARAMS * s->rls_initial_covariance &&
                 s->rls_max_trace <= 1e9,
             "adaptation.rls_max_trace must be in [%d * rls_initial_covariance, 1e9] "
-            "(got %g)", NASMC_RLS_PARAMS, s->rls_max_trace);
+            "(got %g)",
+            NASMC_RLS_PARAMS, s->rls_max_trace);
     err = validate_rbf(&s->rbf_f, "rbf_f", info);
     if (err != NASMC_OK) return err;
     err = validate_rbf(&s->rbf_delta, "rbf_delta", info);
     if (err != NASMC_OK) return err;
-    REQUIRE(in_range(s->gamma_f, 0.0, 100.0),
-            "adaptation.gamma_f must be in [0, 100] (got %g)", s->gamma_f);
-    REQUIRE(in_range(s->gamma_g, 0.0, 100.0),
-            "adaptation.gamma_g must be in [0, 100] (got %g)", s->gamma_g);
+    REQUIRE(in_range(s->gamma_f, 0.0, 100.0), "adaptation.gamma_f must be in [0, 100] (got %g)",
+            s->gamma_f);
+    REQUIRE(in_range(s->gamma_g, 0.0, 100.0), "adaptation.gamma_g must be in [0, 100] (got %g)",
+            s->gamma_g);
     REQUIRE(in_range(s->gamma_delta, 0.0, 100.0),
             "adaptation.gamma_delta must be in [0, 100] (got %g)", s->gamma_delta);
     /* Below 1e-6 m/s a bound means no network at all, and its square
      * (the projection compares squared norms) would lose precision. */
-    REQUIRE(in_range(s->bound_f, 1e-6, 1e3),
-            "projection.bound_f must be in [1e-6, 1e3] (got %g)", s->bound_f);
+    REQUIRE(in_range(s->bound_f, 1e-6, 1e3), "projection.bound_f must be in [1e-6, 1e3] (got %g)",
+            s->bound_f);
     REQUIRE(in_range(s->bound_delta, 1e-6, 1e3),
             "projection.bound_delta must be in [1e-6, 1e3] (got %g)", s->bound_delta);
     REQUIRE(finite_nonneg(s->weight_init_std),
@@ -376,15 +373,14 @@ static nasmc_error validate_baselines(const nasmc_settings *s, nasmc_error_info 
     nasmc_error err;
     int i;
     for (i = 0; i < 2; ++i) {
-        REQUIRE(in_range(s->pid_kp[i], 0.0, 1e3),
-                "pid.kp[%d] must be in [0, 1e3] (got %g)", i, s->pid_kp[i]);
-        REQUIRE(in_range(s->pid_ki[i], 0.0, 1e3),
-                "pid.ki[%d] must be in [0, 1e3] (got %g)", i, s->pid_ki[i]);
-        REQUIRE(in_range(s->pid_kd[i], 0.0, 1e3),
-                "pid.kd[%d] must be in [0, 1e3] (got %g)", i, s->pid_kd[i]);
+        REQUIRE(in_range(s->pid_kp[i], 0.0, 1e3), "pid.kp[%d] must be in [0, 1e3] (got %g)", i,
+                s->pid_kp[i]);
+        REQUIRE(in_range(s->pid_ki[i], 0.0, 1e3), "pid.ki[%d] must be in [0, 1e3] (got %g)", i,
+                s->pid_ki[i]);
+        REQUIRE(in_range(s->pid_kd[i], 0.0, 1e3), "pid.kd[%d] must be in [0, 1e3] (got %g)", i,
+                s->pid_kd[i]);
         REQUIRE(finite_positive(s->adaptive_k[i]) && s->adaptive_k[i] * s->t0 <= 1.0,
-                "adaptive.k[%d] must be > 0 with k*T0 <= 1 (got %g)", i,
-                s->adaptive_k[i]);
+                "adaptive.k[%d] must be > 0 with k*T0 <= 1 (got %g)", i, s->adaptive_k[i]);
     }
     for (i = 0; i < 6; ++i) {
         REQUIRE(in_range(s->adaptive_gamma[i], 0.0, 1e3),
@@ -403,8 +399,7 @@ static nasmc_error validate_baselines(const nasmc_settings *s, nasmc_error_info 
     return nasmc_theta_validate(&s->adaptive_theta_init, "adaptive.theta_init", info);
 }
 
-nasmc_error nasmc_settings_validate(const nasmc_settings *s,
-                                    nasmc_error_info *info)
+nasmc_error nasmc_settings_validate(const nasmc_settings *s, nasmc_error_info *info)
 {
     nasmc_error err;
     if (info) {

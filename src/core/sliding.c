@@ -27,9 +27,8 @@ static double g_regressor(const nasmc_settings *s, double v, double x)
 }
 
 /* x_bar of (14): [x, x(-1), x_ref(k+1), v(-1)]. */
-static void fill_xbar(const double x[2], const double x_prev[2],
-                      const double x_ref_next[2], const double v_prev[2],
-                      double xbar[NASMC_RBF_INPUTS])
+static void fill_xbar(const double x[2], const double x_prev[2], const double x_ref_next[2],
+                      const double v_prev[2], double xbar[NASMC_RBF_INPUTS])
 {
     xbar[0] = x[0];
     xbar[1] = x[1];
@@ -44,8 +43,8 @@ static void fill_xbar(const double x[2], const double x_prev[2],
 static void eval_phi(const nasmc_controller *c, const double xbar[NASMC_RBF_INPUTS],
                      double phi[NASMC_NEURONS])
 {
-    nasmc_rbf_eval_cached(&c->settings.rbf_f, c->cache.inv_scale[0],
-                          c->cache.inv_width2[0], xbar, phi);
+    nasmc_rbf_eval_cached(&c->settings.rbf_f, c->cache.inv_scale[0], c->cache.inv_width2[0], xbar,
+                          phi);
 }
 
 static void predict_learned(const nasmc_controller *c, const nasmc_model_sample *m,
@@ -151,8 +150,7 @@ static void fit_gradient(nasmc_controller *c, const double g_reg[2], const doubl
     int i, j;
     for (i = 0; i < 2; ++i) {
         if (!learn[i]) continue;
-        for (j = 0; j < NASMC_NEURONS; ++j)
-            st->w_f[i][j] += s->gamma_f * err[i] * st->phi_prev[j];
+        for (j = 0; j < NASMC_NEURONS; ++j) st->w_f[i][j] += s->gamma_f * err[i] * st->phi_prev[j];
         st->w_g[i] += s->gamma_g * err[i] * g_reg[i];
     }
 }
@@ -166,8 +164,8 @@ static void fit_delta_and_project(nasmc_controller *c, int i, double err, nasmc_
     /* the leakage is part of each update: W <- (1 - sigma) W + dW */
     for (j = 0; j < NASMC_NEURONS; ++j) {
         st->w_f[i][j] *= 1.0 - s->leakage;
-        st->w_delta[i][j] = (1.0 - s->leakage) * st->w_delta[i][j] +
-                            s->gamma_delta * err * st->psi_prev[j];
+        st->w_delta[i][j] =
+            (1.0 - s->leakage) * st->w_delta[i][j] + s->gamma_delta * err * st->psi_prev[j];
     }
     if (nasmc_project_ball(st->w_f[i], NASMC_NEURONS, s->bound_f) |
         nasmc_project_ball(st->w_delta[i], NASMC_NEURONS, s->bound_delta))
@@ -180,8 +178,7 @@ static void fit_delta_and_project(nasmc_controller *c, int i, double err, nasmc_
 
 /* Adaptation, practical form (doc/design.md, step 4): x(k) against the
  * regressors of step k-1 and the command the firmware applied, v(k-1). */
-static int adapt_weights(nasmc_controller *c, const nasmc_step_context *ctx,
-                         nasmc_output *out)
+static int adapt_weights(nasmc_controller *c, const nasmc_step_context *ctx, nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     const int by_surface = s->adaptation_signal == NASMC_ADAPT_SURFACE;
@@ -217,8 +214,8 @@ static double switching(double s, double layer)
  * v2 = (|alpha T0 S| + alpha0)^2 and v1 = 2|alpha T0 S| + 2 alpha0 + 2|S|.
  * v1^2 - 4 v2 = 4|S|(2(|alpha T0 S| + alpha0) + |S|) >= 0, so the root is
  * real; Delta is kept in [0, robust_max] so u_Delta never pushes S away. */
-static double robust_delta(double s, double alpha, double t0, double alpha0,
-                           double gain, double cap)
+static double robust_delta(double s, double alpha, double t0, double alpha0, double gain,
+                           double cap)
 {
     const double as = fabs(alpha * t0 * s);
     const double v2 = (as + alpha0) * (as + alpha0);
@@ -240,15 +237,15 @@ static void features(const nasmc_controller *c, const nasmc_step_context *ctx,
     sbar[2] = c->state.s_prev[0];
     sbar[3] = c->state.s_prev[1];
     if (phi) eval_phi(c, xbar, phi);
-    nasmc_rbf_eval_cached(&c->settings.rbf_delta, c->cache.inv_scale[1],
-                          c->cache.inv_width2[1], sbar, psi);
+    nasmc_rbf_eval_cached(&c->settings.rbf_delta, c->cache.inv_scale[1], c->cache.inv_width2[1],
+                          sbar, psi);
 }
 
 /* (16) with the estimates f_hat, g_hat, delta_hat of (17)-(19) (or the
  * known ones) and u_Delta of (46). */
 static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ctx,
-                         const double f_hat[2], const double g_hat[2],
-                         const double delta_hat[2], double u_raw[2], nasmc_output *out)
+                         const double f_hat[2], const double g_hat[2], const double delta_hat[2],
+                         double u_raw[2], nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     int i;
@@ -257,8 +254,9 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
         const double sw = switching(sv, s->boundary_layer[i]);
         double u_delta = 0.0, v;
         if (s->robust_enabled)
-            u_delta = -robust_delta(sv, s->alpha[i], s->t0, s->robust_alpha0,
-                                    s->robust_gain, s->robust_max[i]) * sw;
+            u_delta = -robust_delta(sv, s->alpha[i], s->t0, s->robust_alpha0, s->robust_gain,
+                                    s->robust_max[i]) *
+                      sw;
         v = -f_hat[i] - delta_hat[i] + ctx->x_ref_next[i] - c->cache.rho[i] * ctx->e[i] -
             s->alpha[i] * sv * s->t0 - s->eta[i] * s->t0 * sw + u_delta;
         u_raw[i] = v / g_hat[i];
@@ -279,8 +277,8 @@ static void remember_surface(nasmc_controller *c, const nasmc_step_context *ctx,
     c->state.s_prev[1] = ctx->s[1];
 }
 
-static void command_learned(nasmc_controller *c, const nasmc_step_context *ctx,
-                            double u_raw[2], nasmc_output *out)
+static void command_learned(nasmc_controller *c, const nasmc_step_context *ctx, double u_raw[2],
+                            nasmc_output *out)
 {
     nasmc_state *st = &c->state;
     double phi[NASMC_NEURONS], psi[NASMC_NEURONS], f_hat[2], g_hat[2], delta_hat[2];
@@ -299,8 +297,8 @@ static void command_learned(nasmc_controller *c, const nasmc_step_context *ctx,
     remember_surface(c, ctx, psi);
 }
 
-static void command_known(nasmc_controller *c, const nasmc_step_context *ctx,
-                          double u_raw[2], nasmc_output *out)
+static void command_known(nasmc_controller *c, const nasmc_step_context *ctx, double u_raw[2],
+                          nasmc_output *out)
 {
     const nasmc_kappa kappa = nasmc_law_of(c->settings.type)->known_model(c);
     static const double kNoDisturbance[2] = {0.0, 0.0};

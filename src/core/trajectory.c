@@ -7,8 +7,8 @@
 
 #define NASMC_PI 3.14159265358979323846
 
-static const char *const kTrajName[NASMC_TRAJ_TYPE_COUNT] = {
-    "pentagon", "circle", "square", "lemniscate", "waypoints"};
+static const char *const kTrajName[NASMC_TRAJ_TYPE_COUNT] = {"pentagon", "circle", "square",
+                                                             "lemniscate", "waypoints"};
 
 const char *nasmc_trajectory_type_name(nasmc_trajectory_type type)
 {
@@ -41,13 +41,12 @@ static int fail(char *message, int len, const char *text)
     return -1;
 }
 
-int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message,
-                              int message_len)
+int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message, int message_len)
 {
     int i;
     if (!t) return fail(message, message_len, "trajectory is NULL");
-    if (!isfinite(t->center[0]) || !isfinite(t->center[1]) ||
-        !isfinite(t->start[0]) || !isfinite(t->start[1]) || !isfinite(t->heading))
+    if (!isfinite(t->center[0]) || !isfinite(t->center[1]) || !isfinite(t->start[0]) ||
+        !isfinite(t->start[1]) || !isfinite(t->heading))
         return fail(message, message_len, "trajectory: center, start and heading must be finite");
     switch (t->type) {
     case NASMC_TRAJ_PENTAGON:
@@ -81,14 +80,12 @@ int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message,
                             "trajectory.points: times must increase strictly");
         }
         return 0;
-    default:
-        return fail(message, message_len, "trajectory.type is unknown");
+    default: return fail(message, message_len, "trajectory.type is unknown");
     }
 }
 
 /* Regular polygon of n sides, left turns of 2 pi / n. */
-static void polygon(const nasmc_trajectory *t, int n, double time, double p[2],
-                    double *heading)
+static void polygon(const nasmc_trajectory *t, int n, double time, double p[2], double *heading)
 {
     const double perimeter = n * t->size;
     double s = fmod(t->speed * (time > 0.0 ? time : 0.0), perimeter);
@@ -108,16 +105,11 @@ static void polygon(const nasmc_trajectory *t, int n, double time, double p[2],
     *heading = h;
 }
 
-static void evaluate(const nasmc_trajectory *t, double time, double p[2],
-                     double *heading)
+static void evaluate(const nasmc_trajectory *t, double time, double p[2], double *heading)
 {
     switch (t->type) {
-    case NASMC_TRAJ_PENTAGON:
-        polygon(t, 5, time, p, heading);
-        return;
-    case NASMC_TRAJ_SQUARE:
-        polygon(t, 4, time, p, heading);
-        return;
+    case NASMC_TRAJ_PENTAGON: polygon(t, 5, time, p, heading); return;
+    case NASMC_TRAJ_SQUARE: polygon(t, 4, time, p, heading); return;
     case NASMC_TRAJ_CIRCLE: {
         const double ang = t->speed / t->radius * time - 0.5 * NASMC_PI;
         p[0] = t->center[0] + t->radius * cos(ang);
@@ -129,8 +121,7 @@ static void evaluate(const nasmc_trajectory *t, double time, double p[2],
         const double w = 2.0 * NASMC_PI / t->period;
         p[0] = t->center[0] + t->size * sin(w * time);
         p[1] = t->center[1] + 0.5 * t->size * sin(2.0 * w * time);
-        *heading = atan2(t->size * w * cos(2.0 * w * time),
-                         t->size * w * cos(w * time));
+        *heading = atan2(t->size * w * cos(2.0 * w * time), t->size * w * cos(w * time));
         return;
     }
     case NASMC_TRAJ_WAYPOINTS: {
@@ -172,21 +163,20 @@ static void evaluate(const nasmc_trajectory *t, double time, double p[2],
     }
 }
 
-void nasmc_trajectory_eval(const nasmc_trajectory *t, double time,
-                           double point[2])
+void nasmc_trajectory_eval(const nasmc_trajectory *t, double time, double point[2])
 {
     double heading;
     evaluate(t, time, point, &heading);
 }
 
-void nasmc_trajectory_references(const nasmc_trajectory *t, double time,
-                                 double t0, double ref[3][2])
+void nasmc_trajectory_references(const nasmc_trajectory *t, double time, double t0,
+                                 double ref[3][2])
 {
     nasmc_trajectory_samples(t, time, t0, ref, 3);
 }
 
-void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0,
-                              double ref[][2], int count)
+void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0, double ref[][2],
+                              int count)
 {
     int j;
     for (j = 0; j < count; ++j) nasmc_trajectory_eval(t, time + j * t0, ref[j]);

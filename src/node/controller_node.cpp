@@ -10,9 +10,9 @@
 #include <geometry_msgs/Twist.h>
 #include <std_srvs/Empty.h>
 
+#include "gain_reconfigure.hpp"
 #include "nasmc/ControllerState.h"
 #include "nasmc/DriveLimits.h"
-#include "gain_reconfigure.hpp"
 #include "nasmc/config.hpp"
 #include "reference_path.hpp"
 #include "ros_settings.hpp"
@@ -23,17 +23,38 @@ namespace {
 // The node's own private parameters (config/node.yaml), kept apart from
 // the controller settings that share the namespace.
 std::vector<std::string> node_parameter_names() {
-  std::vector<std::string> names = {
-      "odom_timeout", "trigger", "autostart", "on_odometry_reset",
-      "odometry_jump_distance", "odometry_jump_angle", "report_period", "trajectory",
-      "reference_path_duration", "travelled_path_stride",
-      "travelled_path_max", "weights_file", "initial_weights_file",
-      "use_robot_description", "robot_description_param", "base_frame",
-      "left_wheel_joint", "right_wheel_joint", "wheel_radius", "track_width",
-      "wheel_max_speed", "axle_offset_x", "axle_offset_y",
-      "enable_motors_service", "enable_motors_wait", "telemetry", "lcm_url",
-      "lcm_channel", "frame_id", "driver", "driver_namespace",
-      "driver_limits_wait"};
+  std::vector<std::string> names = {"odom_timeout",
+                                    "trigger",
+                                    "autostart",
+                                    "on_odometry_reset",
+                                    "odometry_jump_distance",
+                                    "odometry_jump_angle",
+                                    "report_period",
+                                    "trajectory",
+                                    "reference_path_duration",
+                                    "travelled_path_stride",
+                                    "travelled_path_max",
+                                    "weights_file",
+                                    "initial_weights_file",
+                                    "use_robot_description",
+                                    "robot_description_param",
+                                    "base_frame",
+                                    "left_wheel_joint",
+                                    "right_wheel_joint",
+                                    "wheel_radius",
+                                    "track_width",
+                                    "wheel_max_speed",
+                                    "axle_offset_x",
+                                    "axle_offset_y",
+                                    "enable_motors_service",
+                                    "enable_motors_wait",
+                                    "telemetry",
+                                    "lcm_url",
+                                    "lcm_channel",
+                                    "frame_id",
+                                    "driver",
+                                    "driver_namespace",
+                                    "driver_limits_wait"};
   // dynamic_reconfigure keeps its fields as parameters of the node too.
   for (const auto& d : nasmc::NasmcGainsConfig::__getParamDescriptions__())
     names.push_back(d->name);
@@ -51,13 +72,11 @@ std::string default_weights_path() {
 
 }  // namespace
 
-ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh) {}
+ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {}
 
 void ControllerNode::init() {
   ParamLog log;
-  nasmc_settings settings =
-      settings_from_params(pnh_, node_parameter_names(), &log);
+  nasmc_settings settings = settings_from_params(pnh_, node_parameter_names(), &log);
   trajectory_ = trajectory_from_params(pnh_, &log);
   read_node_parameters();
   init_controller(settings);
@@ -75,13 +94,11 @@ void ControllerNode::read_node_parameters() {
   if (!(odom_timeout_ > 0) || !std::isfinite(odom_timeout_))
     throw std::invalid_argument("~odom_timeout must be > 0 s");
   pnh_.param<std::string>("trigger", trigger_name_, "timer");
-  if (trigger_name_ == "timer")
-    trigger_ = Trigger::kTimer;
-  else if (trigger_name_ == "odometry")
-    trigger_ = Trigger::kOdometry;
+  if (trigger_name_ == "timer") trigger_ = Trigger::kTimer;
+  else if (trigger_name_ == "odometry") trigger_ = Trigger::kOdometry;
   else
-    throw std::invalid_argument("~trigger must be 'timer' or 'odometry', not '" +
-                                trigger_name_ + "'");
+    throw std::invalid_argument("~trigger must be 'timer' or 'odometry', not '" + trigger_name_ +
+                                "'");
   pnh_.param("autostart", autostart_, true);
   std::string on_reset;
   pnh_.param<std::string>("on_odometry_reset", on_reset, "stop");
@@ -103,8 +120,7 @@ void ControllerNode::read_node_parameters() {
   pnh_.param("travelled_path_max", travelled_path_max_, 4000);
   pnh_.param("report_period", report_period_, 0.0);
   if (travelled_path_stride_ < 1 || travelled_path_max_ < 1)
-    throw std::invalid_argument(
-        "~travelled_path_stride and ~travelled_path_max must be >= 1");
+    throw std::invalid_argument("~travelled_path_stride and ~travelled_path_max must be >= 1");
 }
 
 // The controller on the tighter of the own, URDF and driver limits.
@@ -137,20 +153,19 @@ void ControllerNode::init_controller(nasmc_settings settings) {
 
 void ControllerNode::log_parameters(const ParamLog& log) const {
   ROS_INFO("nasmc_node parameters (%s):", pnh_.getNamespace().c_str());
-  for (const auto& entry : log)
-    ROS_INFO("  ~%s = %s", entry.first.c_str(), entry.second.c_str());
-  ROS_INFO("  in effect: ~odom_timeout = %.3f s, ~trigger = %s, ~autostart = %s, "
-           "~weights_file = '%s', ~initial_weights_file = '%s'",
-           odom_timeout_, trigger_name_.c_str(), autostart_ ? "true" : "false",
-           weights_file_.c_str(), initial_weights_file_.c_str());
-  ROS_INFO("  odometry jumps beyond %.3f m / %.3f rad (past what the last speed "
-           "explains): ~on_odometry_reset = %s",
-           jump_limits_.distance, jump_limits_.angle,
-           on_odometry_reset_name(on_odometry_reset_));
-  ROS_INFO("  limits in effect at start: %s",
-           describe_limits(limits_in_effect_).c_str());
-  ROS_INFO("  loop: ros::Timer at T0 = %.4f s on %s time",
-           controller_.settings.t0, ros::Time::isSimTime() ? "simulated" : "wall");
+  for (const auto& entry : log) ROS_INFO("  ~%s = %s", entry.first.c_str(), entry.second.c_str());
+  ROS_INFO(
+      "  in effect: ~odom_timeout = %.3f s, ~trigger = %s, ~autostart = %s, "
+      "~weights_file = '%s', ~initial_weights_file = '%s'",
+      odom_timeout_, trigger_name_.c_str(), autostart_ ? "true" : "false", weights_file_.c_str(),
+      initial_weights_file_.c_str());
+  ROS_INFO(
+      "  odometry jumps beyond %.3f m / %.3f rad (past what the last speed "
+      "explains): ~on_odometry_reset = %s",
+      jump_limits_.distance, jump_limits_.angle, on_odometry_reset_name(on_odometry_reset_));
+  ROS_INFO("  limits in effect at start: %s", describe_limits(limits_in_effect_).c_str());
+  ROS_INFO("  loop: ros::Timer at T0 = %.4f s on %s time", controller_.settings.t0,
+           ros::Time::isSimTime() ? "simulated" : "wall");
 }
 
 void ControllerNode::advertise_and_subscribe() {
@@ -162,28 +177,26 @@ void ControllerNode::advertise_and_subscribe() {
   publish_limits();
   odom_sub_ = nh_.subscribe("odom", 20, &ControllerNode::on_odometry, this,
                             ros::TransportHints().tcpNoDelay());
-  path_sub_ = nh_.subscribe("reference_trajectory", 1,
-                            &ControllerNode::on_reference_path, this);
+  path_sub_ = nh_.subscribe("reference_trajectory", 1, &ControllerNode::on_reference_path, this);
   start_srv_ = pnh_.advertiseService("start", &ControllerNode::on_start, this);
   stop_srv_ = pnh_.advertiseService("stop", &ControllerNode::on_stop, this);
   reset_srv_ = pnh_.advertiseService("reset", &ControllerNode::on_reset, this);
-  save_srv_ = pnh_.advertiseService("save_weights",
-                                    &ControllerNode::on_save_weights, this);
+  save_srv_ = pnh_.advertiseService("save_weights", &ControllerNode::on_save_weights, this);
 }
 
 void ControllerNode::setup_reconfigure() {
   for (const std::string& key : unmatched_gain_keys())
-    ROS_WARN("dynamic_reconfigure field for '%s' has no matching controller "
-             "setting; it is ignored", key.c_str());
-  reconfigure_.reset(new dynamic_reconfigure::Server<nasmc::NasmcGainsConfig>(
-      reconfigure_mutex_, pnh_));
+    ROS_WARN(
+        "dynamic_reconfigure field for '%s' has no matching controller "
+        "setting; it is ignored",
+        key.c_str());
+  reconfigure_.reset(
+      new dynamic_reconfigure::Server<nasmc::NasmcGainsConfig>(reconfigure_mutex_, pnh_));
   nasmc::NasmcGainsConfig current;
   gains_from_settings(settings_with_own_limits(), &current);
   reconfigure_->updateConfig(current);
   reconfigure_->setCallback(
-      [this](nasmc::NasmcGainsConfig& config, uint32_t level) {
-        on_reconfigure(config, level);
-      });
+      [this](nasmc::NasmcGainsConfig& config, uint32_t level) { on_reconfigure(config, level); });
 }
 
 void ControllerNode::setup_telemetry() {
@@ -202,50 +215,41 @@ void ControllerNode::setup_telemetry() {
   pnh_.param<std::string>("lcm_url", options.url, options.url);
   pnh_.param<std::string>("lcm_channel", options.channel, channel);
   telemetry_.reset(new nasmc::TelemetryPublisher(options));
-  if (!telemetry_->ok())
-    ROS_WARN("telemetry disabled: %s", telemetry_->error().c_str());
-  else
-    ROS_INFO("  telemetry on LCM %s channel %s", options.url.c_str(),
-             options.channel.c_str());
+  if (!telemetry_->ok()) ROS_WARN("telemetry disabled: %s", telemetry_->error().c_str());
+  else ROS_INFO("  telemetry on LCM %s channel %s", options.url.c_str(), options.channel.c_str());
 #endif
 }
 
 // After the publishers: a latched message may arrive at the first spin.
 void ControllerNode::listen_to_driver() {
   if (driver_ == Driver::kRosAria) {
-    driver_description_sub_ = nh_.subscribe(
-        driver_namespace_ + "/parameter_descriptions", 1,
-        &ControllerNode::on_driver_description, this);
-    driver_update_sub_ = nh_.subscribe(driver_namespace_ + "/parameter_updates",
-                                       1, &ControllerNode::on_driver_update, this);
+    driver_description_sub_ = nh_.subscribe(driver_namespace_ + "/parameter_descriptions", 1,
+                                            &ControllerNode::on_driver_description, this);
+    driver_update_sub_ = nh_.subscribe(driver_namespace_ + "/parameter_updates", 1,
+                                       &ControllerNode::on_driver_update, this);
   } else if (driver_ == Driver::kP2os) {
     // p2os reads its parameters once at its start; a change means a
     // restarted driver. Cached reads: no call to the master once subscribed.
     p2os_poll_timer_ = nh_.createWallTimer(
-        ros::WallDuration(2.0),
-        [this](const ros::WallTimerEvent&) { read_p2os_parameters(true); });
+        ros::WallDuration(2.0), [this](const ros::WallTimerEvent&) { read_p2os_parameters(true); });
   }
   if (driver_ != Driver::kNone)
-    driver_wait_timer_ = nh_.createWallTimer(
-        ros::WallDuration(driver_limits_wait_), &ControllerNode::on_driver_wait,
-        this, true);
+    driver_wait_timer_ = nh_.createWallTimer(ros::WallDuration(driver_limits_wait_),
+                                             &ControllerNode::on_driver_wait, this, true);
 }
 
 void ControllerNode::start_loop() {
   publish_reference_path();
   running_ = autostart_;
   resume_pending_ = true;
-  timer_ = nh_.createTimer(ros::Duration(controller_.settings.t0),
-                           &ControllerNode::on_timer, this);
-  path_timer_ = nh_.createTimer(ros::Duration(1.0),
-                                &ControllerNode::on_path_timer, this);
+  timer_ = nh_.createTimer(ros::Duration(controller_.settings.t0), &ControllerNode::on_timer, this);
+  path_timer_ = nh_.createTimer(ros::Duration(1.0), &ControllerNode::on_path_timer, this);
   last_report_wall_ = wall_now();
 }
 
 void ControllerNode::read_geometry() {
   std::string param_name, left, right, base;
-  pnh_.param<std::string>("robot_description_param", param_name,
-                          "robot_description");
+  pnh_.param<std::string>("robot_description_param", param_name, "robot_description");
   pnh_.param<std::string>("left_wheel_joint", left, "left_wheel_joint");
   pnh_.param<std::string>("right_wheel_joint", right, "right_wheel_joint");
   pnh_.param<std::string>("base_frame", base, "base_link");
@@ -256,11 +260,12 @@ void ControllerNode::read_geometry() {
   if (use_urdf && nh_.getParam(param_name, xml)) {
     geometry_ = drive_geometry_from_urdf(xml, left, right, base);
     urdf_source_ = "URDF " + nh_.resolveName(param_name);
-    ROS_INFO("geometry from %s: wheel radius %.4f m, track %.4f m, axle at "
-             "(%.4f, %.4f) m in %s, wheel limit %.3f rad/s",
-             nh_.resolveName(param_name).c_str(), geometry_.wheel_radius,
-             geometry_.track_width, geometry_.axle_offset[0],
-             geometry_.axle_offset[1], base.c_str(), geometry_.wheel_max_speed);
+    ROS_INFO(
+        "geometry from %s: wheel radius %.4f m, track %.4f m, axle at "
+        "(%.4f, %.4f) m in %s, wheel limit %.3f rad/s",
+        nh_.resolveName(param_name).c_str(), geometry_.wheel_radius, geometry_.track_width,
+        geometry_.axle_offset[0], geometry_.axle_offset[1], base.c_str(),
+        geometry_.wheel_max_speed);
   } else {
     double radius, track, wheel_max;
     pnh_.param("wheel_radius", radius, 0.0825);
@@ -274,10 +279,10 @@ void ControllerNode::read_geometry() {
     geometry_.axle_offset[0] = offset[0];
     geometry_.axle_offset[1] = offset[1];
     if (use_urdf)
-      ROS_WARN("no URDF at %s: geometry from parameters (~wheel_radius %.4f m, "
-               "~track_width %.4f m, ~axle_offset_x/y %.3f/%.3f m)",
-               nh_.resolveName(param_name).c_str(), radius, track, offset[0],
-               offset[1]);
+      ROS_WARN(
+          "no URDF at %s: geometry from parameters (~wheel_radius %.4f m, "
+          "~track_width %.4f m, ~axle_offset_x/y %.3f/%.3f m)",
+          nh_.resolveName(param_name).c_str(), radius, track, offset[0], offset[1]);
   }
   for (const std::string& w : geometry_.warnings) ROS_WARN("%s", w.c_str());
 }
@@ -293,15 +298,14 @@ nasmc_settings ControllerNode::settings_with_own_limits() const {
 
 void ControllerNode::setup_driver_limits() {
   pnh_.param<std::string>("driver", driver_name_, "rosaria");
-  if (driver_name_ == "rosaria")
-    driver_ = Driver::kRosAria;
-  else if (driver_name_ == "p2os")
-    driver_ = Driver::kP2os;
-  else if (driver_name_ == "none")
-    driver_ = Driver::kNone;
+  if (driver_name_ == "rosaria") driver_ = Driver::kRosAria;
+  else if (driver_name_ == "p2os") driver_ = Driver::kP2os;
+  else if (driver_name_ == "none") driver_ = Driver::kNone;
   else
-    throw std::invalid_argument("~driver must be 'rosaria', 'p2os' or 'none', "
-                                "not '" + driver_name_ + "'");
+    throw std::invalid_argument(
+        "~driver must be 'rosaria', 'p2os' or 'none', "
+        "not '" +
+        driver_name_ + "'");
   std::string ns;
   pnh_.param<std::string>("driver_namespace", ns, "");
   // RosAria's node is named RosAria; p2os_driver's executable names itself p2os.
@@ -313,12 +317,12 @@ void ControllerNode::setup_driver_limits() {
 
   switch (driver_) {
     case Driver::kRosAria:
-      rosaria_limits_.reset(new RosAriaLimitReader(
-          driver_namespace_ + "/parameter_descriptions",
-          driver_namespace_ + "/parameter_updates"));
-      ROS_INFO("driver limits: RosAria's dynamic_reconfigure on %s/"
-               "parameter_descriptions and parameter_updates (read as they come)",
-               driver_namespace_.c_str());
+      rosaria_limits_.reset(new RosAriaLimitReader(driver_namespace_ + "/parameter_descriptions",
+                                                   driver_namespace_ + "/parameter_updates"));
+      ROS_INFO(
+          "driver limits: RosAria's dynamic_reconfigure on %s/"
+          "parameter_descriptions and parameter_updates (read as they come)",
+          driver_namespace_.c_str());
       break;
     case Driver::kP2os:
       ROS_INFO("driver limits: p2os parameters under %s", driver_namespace_.c_str());
@@ -326,15 +330,13 @@ void ControllerNode::setup_driver_limits() {
       // control loop exists.
       read_p2os_parameters(true);
       break;
-    case Driver::kNone:
-      ROS_INFO("driver limits: not read (~driver none)");
-      break;
+    case Driver::kNone: ROS_INFO("driver limits: not read (~driver none)"); break;
   }
 }
 
 LimitSet ControllerNode::combined_limits() const {
-  return combine_limits(own_max_speed_, own_max_accel_, urdf_max_speed_,
-                        urdf_source_, driver_limits_);
+  return combine_limits(own_max_speed_, own_max_accel_, urdf_max_speed_, urdf_source_,
+                        driver_limits_);
 }
 
 void ControllerNode::apply_limits(const std::string& why) {
@@ -353,11 +355,9 @@ void ControllerNode::apply_limits(const std::string& why) {
     }
     // The core starts observing again from the new limits.
     for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = accel[i];
-    ROS_INFO("limits in effect after %s: %s", why.c_str(),
-             describe_limits(next).c_str());
+    ROS_INFO("limits in effect after %s: %s", why.c_str(), describe_limits(next).c_str());
   } else {
-    ROS_INFO("limits unchanged after %s: %s", why.c_str(),
-             describe_limits(next).c_str());
+    ROS_INFO("limits unchanged after %s: %s", why.c_str(), describe_limits(next).c_str());
   }
   limits_in_effect_ = next;
   publish_limits();
@@ -391,8 +391,8 @@ std::string describe_driver(const DriverLimits& d) {
   std::snprintf(text, sizeof text,
                 "speed [%g m/s, %g rad/s], accel [%g m/s^2, %g rad/s^2], "
                 "decel [%g m/s^2, %g rad/s^2] (0 = not given)",
-                d.max_speed[0].value, d.max_speed[1].value, d.accel[0].value,
-                d.accel[1].value, d.decel[0].value, d.decel[1].value);
+                d.max_speed[0].value, d.max_speed[1].value, d.accel[0].value, d.accel[1].value,
+                d.decel[0].value, d.decel[1].value);
   return text;
 }
 
@@ -424,8 +424,7 @@ void ControllerNode::read_p2os_parameters(bool cached) {
   for (int i = 0; i < count; ++i) {
     const std::string key = driver_namespace_ + "/" + names[i];
     double v = 0;
-    if (cached ? ros::param::getCached(key, v) : ros::param::get(key, v))
-      found[names[i]] = v;
+    if (cached ? ros::param::getCached(key, v) : ros::param::get(key, v)) found[names[i]] = v;
   }
   if (found == p2os_parameters_) return;
   p2os_parameters_ = found;
@@ -434,27 +433,27 @@ void ControllerNode::read_p2os_parameters(bool cached) {
   driver_limits_ = next;
   if (!changed) return;
   driver_heard_ = driver_heard_ || next.any_known();
-  ROS_INFO("driver limits from the parameters under %s: %s",
-           driver_namespace_.c_str(), describe_driver(driver_limits_).c_str());
+  ROS_INFO("driver limits from the parameters under %s: %s", driver_namespace_.c_str(),
+           describe_driver(driver_limits_).c_str());
   // At start-up the controller does not exist yet: init() combines them.
   if (limits_pub_) apply_limits("p2os parameters under " + driver_namespace_);
 }
 
 void ControllerNode::on_driver_wait(const ros::WallTimerEvent&) {
   if (driver_heard_) return;
-  ROS_INFO("no limits from the driver under %s within %.1f s: keeping %s; "
-           "they are taken whenever the driver gives them",
-           driver_namespace_.c_str(), driver_limits_wait_,
-           describe_limits(limits_in_effect_).c_str());
+  ROS_INFO(
+      "no limits from the driver under %s within %.1f s: keeping %s; "
+      "they are taken whenever the driver gives them",
+      driver_namespace_.c_str(), driver_limits_wait_, describe_limits(limits_in_effect_).c_str());
 }
 
 void ControllerNode::report_step_output(const nasmc_output& out) {
   if (out.status & NASMC_STATUS_LIMIT_OBSERVED)
-    ROS_WARN_THROTTLE(10.0, "the robot accelerates more slowly than the limit "
+    ROS_WARN_THROTTLE(10.0,
+                      "the robot accelerates more slowly than the limit "
                       "applied: the controller uses [%.3f m/s^2, %.3f rad/s^2] "
                       "as observed; applied [%.3f m/s^2 (%s), %.3f rad/s^2 (%s)]",
-                      out.accel_limit[0], out.accel_limit[1],
-                      limits_in_effect_.max_accel[0].value,
+                      out.accel_limit[0], out.accel_limit[1], limits_in_effect_.max_accel[0].value,
                       limits_in_effect_.max_accel[0].source.c_str(),
                       limits_in_effect_.max_accel[1].value,
                       limits_in_effect_.max_accel[1].source.c_str());
@@ -497,15 +496,15 @@ void ControllerNode::call_enable_motors() {
   double wait = 5.0;
   pnh_.param("enable_motors_wait", wait, 5.0);
   if (!ros::service::waitForService(service, ros::Duration(wait))) {
-    ROS_WARN("%s did not appear within %.1f s: motors not enabled by "
-             "nasmc_node", service.c_str(), wait);
+    ROS_WARN(
+        "%s did not appear within %.1f s: motors not enabled by "
+        "nasmc_node",
+        service.c_str(), wait);
     return;
   }
   std_srvs::Empty call;
-  if (ros::service::call(service, call))
-    ROS_INFO("motors enabled through %s", service.c_str());
-  else
-    ROS_WARN("call to %s failed: motors may be off", service.c_str());
+  if (ros::service::call(service, call)) ROS_INFO("motors enabled through %s", service.c_str());
+  else ROS_WARN("call to %s failed: motors may be off", service.c_str());
 }
 
 bool ControllerNode::check_time_jump(const ros::Time& now) {
@@ -517,10 +516,11 @@ bool ControllerNode::check_time_jump(const ros::Time& now) {
     // every new one refused as stamped back in time); zero command until
     // odometry of the new timeline arrives; the rate limit then restarts.
     ++time_jumps_;
-    ROS_WARN("ROS time jumped backwards by %.3f s (%.3f -> %.3f s): odometry "
-             "history dropped, zero command until fresh odometry (%llu jumps "
-             "so far)", last_now_ - t, last_now_, t,
-             static_cast<unsigned long long>(time_jumps_));
+    ROS_WARN(
+        "ROS time jumped backwards by %.3f s (%.3f -> %.3f s): odometry "
+        "history dropped, zero command until fresh odometry (%llu jumps "
+        "so far)",
+        last_now_ - t, last_now_, t, static_cast<unsigned long long>(time_jumps_));
     have_odometry_ = false;
     last_verdict_ = OdometryVerdict::kAccepted;
     last_step_stamp_ = -1;
@@ -534,18 +534,16 @@ void ControllerNode::on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
   const ros::Time now = ros::Time::now();
   check_time_jump(now);
   OdometrySample sample;
-  const OdometryVerdict verdict =
-      convert_odometry(*msg, geometry_.axle_offset, now.toSec(),
-                       have_odometry_ ? latest_.stamp : -1.0, &sample);
+  const OdometryVerdict verdict = convert_odometry(*msg, geometry_.axle_offset, now.toSec(),
+                                                   have_odometry_ ? latest_.stamp : -1.0, &sample);
   switch (verdict) {
     case OdometryVerdict::kAccepted: {
       const OdometrySample raw = sample;
       if (have_odometry_) {
         odometry_period_.add(sample.stamp - latest_.stamp);
         if (!latest_used_ && running_) ++odometry_skipped_;
-        const OdometryJump jump =
-            OdometryAnchor::check(last_driver_pose_, latest_.stamp, latest_.speed,
-                                  raw.pose, raw.stamp, jump_limits_);
+        const OdometryJump jump = OdometryAnchor::check(
+            last_driver_pose_, latest_.stamp, latest_.speed, raw.pose, raw.stamp, jump_limits_);
         if (jump.jumped) on_odometry_jump(jump, raw.pose);
       }
       anchor_.apply(raw.pose, sample.pose);
@@ -557,27 +555,21 @@ void ControllerNode::on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
       if (!msg->header.frame_id.empty()) frame_id_ = msg->header.frame_id;
       break;
     }
-    case OdometryVerdict::kDuplicate:
-      return;  // same sample again: nothing new, nothing wrong
-    case OdometryVerdict::kNonFinite:
-      ++rejected_non_finite_;
-      break;
-    case OdometryVerdict::kBackwards:
-      ++rejected_backwards_;
-      break;
+    case OdometryVerdict::kDuplicate: return;  // same sample again: nothing new, nothing wrong
+    case OdometryVerdict::kNonFinite: ++rejected_non_finite_; break;
+    case OdometryVerdict::kBackwards: ++rejected_backwards_; break;
   }
   last_verdict_ = verdict;
   if (verdict != OdometryVerdict::kAccepted) {
-    ROS_WARN_THROTTLE(1.0, "odometry rejected (%s; %llu non-finite, %llu "
+    ROS_WARN_THROTTLE(1.0,
+                      "odometry rejected (%s; %llu non-finite, %llu "
                       "backwards so far): zero command until a good one comes",
-                      verdict_name(verdict),
-                      static_cast<unsigned long long>(rejected_non_finite_),
+                      verdict_name(verdict), static_cast<unsigned long long>(rejected_non_finite_),
                       static_cast<unsigned long long>(rejected_backwards_));
     return;
   }
   if (trigger_ == Trigger::kOdometry && running_ &&
-      (last_step_stamp_ < 0 ||
-       sample.stamp - last_step_stamp_ >= 0.5 * controller_.settings.t0))
+      (last_step_stamp_ < 0 || sample.stamp - last_step_stamp_ >= 0.5 * controller_.settings.t0))
     control_period();
 }
 
@@ -603,7 +595,8 @@ void ControllerNode::on_odometry_jump(const OdometryJump& jump, const double dri
     publish_zero();
     ROS_ERROR("%s; stopped (~on_odometry_reset stop): call ~start to go on", what);
   } else {
-    ROS_WARN("%s; %s", what, stop ? "not running" : "tracking goes on (~on_odometry_reset reanchor)");
+    ROS_WARN("%s; %s", what,
+             stop ? "not running" : "tracking goes on (~on_odometry_reset reanchor)");
   }
 }
 
@@ -620,8 +613,7 @@ void ControllerNode::on_reference_path(const nav_msgs::Path::ConstPtr& msg) {
   nasmc_trajectory t;
   std::string error;
   if (!trajectory_from_path(*msg, &t, &error)) {
-    ROS_ERROR("reference_trajectory refused, keeping the current one: %s",
-              error.c_str());
+    ROS_ERROR("reference_trajectory refused, keeping the current one: %s", error.c_str());
     return;
   }
   trajectory_ = t;
@@ -681,8 +673,8 @@ void ControllerNode::control_period() {
 
 #ifdef NASMC_HAVE_TELEMETRY
   if (telemetry_)
-    telemetry_->publish(static_cast<int64_t>(now.toNSec() / 1000), controller_,
-                        in, out, step_duration);
+    telemetry_->publish(static_cast<int64_t>(now.toNSec() / 1000), controller_, in, out,
+                        step_duration);
 #else
   (void)step_duration;
 #endif
@@ -707,8 +699,7 @@ nasmc::ControllerState ControllerNode::period_state(const ros::Time& now) const 
   } else if (!have_odometry_) {
     state.mode = nasmc::ControllerState::MODE_WAITING;
     state.odometry_fault = nasmc::ControllerState::FAULT_NO_ODOMETRY;
-    ROS_WARN_THROTTLE(5.0, "no odometry on %s yet: sending zero",
-                      odom_sub_.getTopic().c_str());
+    ROS_WARN_THROTTLE(5.0, "no odometry on %s yet: sending zero", odom_sub_.getTopic().c_str());
   } else if (last_verdict_ != OdometryVerdict::kAccepted) {
     state.mode = nasmc::ControllerState::MODE_ODOMETRY_FAULT;
     state.odometry_fault = last_verdict_ == OdometryVerdict::kNonFinite
@@ -717,10 +708,10 @@ nasmc::ControllerState ControllerNode::period_state(const ros::Time& now) const 
   } else if (odometry_is_stale(latest_.stamp, now.toSec(), odom_timeout_)) {
     state.mode = nasmc::ControllerState::MODE_ODOMETRY_FAULT;
     state.odometry_fault = nasmc::ControllerState::FAULT_STALE;
-    ROS_WARN_THROTTLE(1.0, "odometry on %s is %.3f s old (limit ~odom_timeout "
+    ROS_WARN_THROTTLE(1.0,
+                      "odometry on %s is %.3f s old (limit ~odom_timeout "
                       "%.3f s): zero command, adaptation frozen",
-                      odom_sub_.getTopic().c_str(),
-                      now.toSec() - latest_.stamp, odom_timeout_);
+                      odom_sub_.getTopic().c_str(), now.toSec() - latest_.stamp, odom_timeout_);
   } else {
     state.mode = nasmc::ControllerState::MODE_RUNNING;
   }
@@ -753,15 +744,16 @@ nasmc_input ControllerNode::step_input() const {
           ? last_output_.reference_rate
           : 1.0;
   nasmc_input in;
-  nasmc_input_fill(&in, latest_.pose, latest_.speed, &trajectory_,
-                   reference_clock_.time(), ref_rate * controller_.settings.t0);
+  nasmc_input_fill(&in, latest_.pose, latest_.speed, &trajectory_, reference_clock_.time(),
+                   ref_rate * controller_.settings.t0);
   return in;
 }
 
 void ControllerNode::send_command(const nasmc_output& out, double command[2]) {
   if (guard_command(out.u, controller_.settings.max_speed, command)) {
     ++guarded_commands_;
-    ROS_ERROR_THROTTLE(1.0, "controller output [%g, %g] was not finite or "
+    ROS_ERROR_THROTTLE(1.0,
+                       "controller output [%g, %g] was not finite or "
                        "beyond the limits; sent [%g, %g] (%llu times)",
                        out.u[0], out.u[1], command[0], command[1],
                        static_cast<unsigned long long>(guarded_commands_));
@@ -781,17 +773,14 @@ void ControllerNode::send_command(const nasmc_output& out, double command[2]) {
 // The governor's rate moves the reference clock; off, it is 1.
 double ControllerNode::advance_reference_clock(const nasmc_output& out) {
   const nasmc_settings& s = controller_.settings;
-  return s.governor_enabled
-             ? reference_clock_.advance(out.reference_rate, s.governor_min_rate,
-                                        s.governor_max_rate)
-             : reference_clock_.advance(1.0, 1.0, 1.0);
+  return s.governor_enabled ? reference_clock_.advance(out.reference_rate, s.governor_min_rate,
+                                                       s.governor_max_rate)
+                            : reference_clock_.advance(1.0, 1.0, 1.0);
 }
 
-void ControllerNode::publish_step_state(nasmc::ControllerState* state,
-                                        const nasmc_input& in,
-                                        const nasmc_output& out,
-                                        const double command[2], double rate,
-                                        const double point[3]) {
+void ControllerNode::publish_step_state(nasmc::ControllerState* state, const nasmc_input& in,
+                                        const nasmc_output& out, const double command[2],
+                                        double rate, const double point[3]) {
   for (int i = 0; i < 2; ++i) {
     state->reference[i] = in.ref[0][i];
     state->control_point[i] = point[i];
@@ -820,8 +809,7 @@ void ControllerNode::publish_step_state(nasmc::ControllerState* state,
 
 // Every travelled_path_stride-th control point, the last travelled_path_max.
 void ControllerNode::record_travelled(const ros::Time& now, const double point[3]) {
-  if (reference_clock_.steps() % static_cast<uint64_t>(travelled_path_stride_) != 0)
-    return;
+  if (reference_clock_.steps() % static_cast<uint64_t>(travelled_path_stride_) != 0) return;
   geometry_msgs::PoseStamped pose;
   pose.header.stamp = now;
   pose.header.frame_id = frame_id_;
@@ -845,8 +833,8 @@ void ControllerNode::publish_reference_path() {
   double duration = reference_path_duration_;
   if (trajectory_.type == NASMC_TRAJ_WAYPOINTS)
     duration = trajectory_.waypoint_time[trajectory_.waypoint_count - 1];
-  reference_path_pub_.publish(path_from_trajectory(
-      trajectory_, duration, 0.5, frame_id_, ros::Time::now()));
+  reference_path_pub_.publish(
+      path_from_trajectory(trajectory_, duration, 0.5, frame_id_, ros::Time::now()));
 }
 
 void ControllerNode::publish_zero() { cmd_pub_.publish(geometry_msgs::Twist()); }
@@ -854,24 +842,24 @@ void ControllerNode::publish_zero() { cmd_pub_.publish(geometry_msgs::Twist()); 
 void ControllerNode::log_timing_summary() const {
   ROS_INFO("timer period (wall): %s", period_wall_.summary_ms().c_str());
   ROS_INFO("timer lateness (ROS time): %s", lateness_.summary_ms().c_str());
-  ROS_INFO("odometry receipt -> cmd_vel publish: %s",
-           latency_.summary_ms().c_str());
-  ROS_INFO("odometry period (stamps, T0 = %.1f ms): %s; %llu samples "
-           "skipped (a newer one came before the step), %llu steps reused "
-           "the previous sample", 1e3 * controller_.settings.t0,
-           odometry_period_.summary_ms().c_str(),
-           static_cast<unsigned long long>(odometry_skipped_),
-           static_cast<unsigned long long>(odometry_reused_));
-  ROS_INFO("odometry rejected: %llu non-finite, %llu backwards; guarded "
-           "commands: %llu; ROS time jumped backwards %llu times",
-           static_cast<unsigned long long>(rejected_non_finite_),
-           static_cast<unsigned long long>(rejected_backwards_),
-           static_cast<unsigned long long>(guarded_commands_),
-           static_cast<unsigned long long>(time_jumps_));
+  ROS_INFO("odometry receipt -> cmd_vel publish: %s", latency_.summary_ms().c_str());
+  ROS_INFO(
+      "odometry period (stamps, T0 = %.1f ms): %s; %llu samples "
+      "skipped (a newer one came before the step), %llu steps reused "
+      "the previous sample",
+      1e3 * controller_.settings.t0, odometry_period_.summary_ms().c_str(),
+      static_cast<unsigned long long>(odometry_skipped_),
+      static_cast<unsigned long long>(odometry_reused_));
+  ROS_INFO(
+      "odometry rejected: %llu non-finite, %llu backwards; guarded "
+      "commands: %llu; ROS time jumped backwards %llu times",
+      static_cast<unsigned long long>(rejected_non_finite_),
+      static_cast<unsigned long long>(rejected_backwards_),
+      static_cast<unsigned long long>(guarded_commands_),
+      static_cast<unsigned long long>(time_jumps_));
 }
 
-void ControllerNode::on_reconfigure(nasmc::NasmcGainsConfig& config,
-                                    uint32_t /*level*/) {
+void ControllerNode::on_reconfigure(nasmc::NasmcGainsConfig& config, uint32_t /*level*/) {
   // The gains server shows and edits the node's own limits; the controller
   // runs on the tighter of them, the URDF's and the driver's.
   const nasmc_settings own = settings_with_own_limits();
@@ -881,11 +869,10 @@ void ControllerNode::on_reconfigure(nasmc::NasmcGainsConfig& config,
   try {
     candidate = settings_with_gains(own, config, &changes);
     if (changes.empty()) return;
-    next = combine_limits(candidate.max_speed, candidate.max_accel,
-                          urdf_max_speed_, urdf_source_, driver_limits_);
+    next = combine_limits(candidate.max_speed, candidate.max_accel, urdf_max_speed_, urdf_source_,
+                          driver_limits_);
   } catch (const std::exception& e) {
-    ROS_ERROR("dynamic_reconfigure change refused, gains unchanged: %s",
-              e.what());
+    ROS_ERROR("dynamic_reconfigure change refused, gains unchanged: %s", e.what());
     gains_from_settings(own, &config);
     return;
   }
@@ -908,30 +895,26 @@ void ControllerNode::on_reconfigure(nasmc::NasmcGainsConfig& config,
   }
   ROS_INFO("gains changed:%s", changes.c_str());
   if (!next.same_values(limits_in_effect_)) {
-    ROS_INFO("limits in effect after dynamic_reconfigure: %s",
-             describe_limits(next).c_str());
+    ROS_INFO("limits in effect after dynamic_reconfigure: %s", describe_limits(next).c_str());
     for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = candidate.max_accel[i];
   }
   limits_in_effect_ = next;
   publish_limits();
 }
 
-bool ControllerNode::on_start(std_srvs::Trigger::Request&,
-                              std_srvs::Trigger::Response& res) {
+bool ControllerNode::on_start(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   if (!running_) {
     running_ = true;
     resume_pending_ = true;
   }
   stopped_by_jump_ = false;
   res.success = true;
-  res.message = "running at trajectory time " +
-                std::to_string(reference_clock_.time()) + " s";
+  res.message = "running at trajectory time " + std::to_string(reference_clock_.time()) + " s";
   ROS_INFO("%s", res.message.c_str());
   return true;
 }
 
-bool ControllerNode::on_stop(std_srvs::Trigger::Request&,
-                             std_srvs::Trigger::Response& res) {
+bool ControllerNode::on_stop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   running_ = false;
   publish_zero();
   res.success = true;
@@ -940,8 +923,7 @@ bool ControllerNode::on_stop(std_srvs::Trigger::Request&,
   return true;
 }
 
-bool ControllerNode::on_reset(std_srvs::Trigger::Request&,
-                              std_srvs::Trigger::Response& res) {
+bool ControllerNode::on_reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   nasmc_controller_reset(&controller_);
   std::string error;
   if (have_initial_weights_ && !apply_initial_weights(&error))
@@ -950,9 +932,9 @@ bool ControllerNode::on_reset(std_srvs::Trigger::Request&,
   resume_pending_ = true;
   travelled_.poses.clear();
   res.success = true;
-  res.message = std::string("controller reset, reference time 0, weights ") +
-                (have_initial_weights_ ? "from ~initial_weights_file"
-                                       : "to their seeded initial values");
+  res.message =
+      std::string("controller reset, reference time 0, weights ") +
+      (have_initial_weights_ ? "from ~initial_weights_file" : "to their seeded initial values");
   ROS_INFO("%s", res.message.c_str());
   return true;
 }

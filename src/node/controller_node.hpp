@@ -10,7 +10,6 @@
 #include <memory>
 #include <string>
 
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/Config.h>
 #include <dynamic_reconfigure/ConfigDescription.h>
 #include <dynamic_reconfigure/server.h>
@@ -18,16 +17,17 @@
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
+#include <boost/thread/recursive_mutex.hpp>
 
+#include "drive_limits.hpp"
 #include "nasmc/ControllerState.h"
 #include "nasmc/NasmcGainsConfig.h"
 #include "nasmc/controller.h"
 #include "nasmc/trajectory.h"
-#include "drive_limits.hpp"
 #include "odometry_input.hpp"
 #include "odometry_reset.hpp"
-#include "ros_settings.hpp"
 #include "reference_clock.hpp"
+#include "ros_settings.hpp"
 #include "timing_stats.hpp"
 #include "urdf_geometry.hpp"
 #include "weights_file.hpp"
@@ -76,8 +76,7 @@ class ControllerNode {
   nasmc_settings settings_with_own_limits() const;
   void apply_limits(const std::string& why);
   void publish_limits();
-  void on_driver_description(
-      const dynamic_reconfigure::ConfigDescription::ConstPtr& msg);
+  void on_driver_description(const dynamic_reconfigure::ConfigDescription::ConstPtr& msg);
   void on_driver_update(const dynamic_reconfigure::Config::ConstPtr& msg);
   void read_p2os_parameters(bool cached);
   void on_driver_wait(const ros::WallTimerEvent&);
@@ -102,8 +101,8 @@ class ControllerNode {
   void send_command(const nasmc_output& out, double command[2]);
   double advance_reference_clock(const nasmc_output& out);
   void publish_step_state(nasmc::ControllerState* state, const nasmc_input& in,
-                          const nasmc_output& out, const double command[2],
-                          double rate, const double point[3]);
+                          const nasmc_output& out, const double command[2], double rate,
+                          const double point[3]);
   void record_travelled(const ros::Time& now, const double point[3]);
   // True (and odometry history cleared) when ROS time went backwards.
   bool check_time_jump(const ros::Time& now);
@@ -113,8 +112,7 @@ class ControllerNode {
   bool on_start(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&);
   bool on_stop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&);
   bool on_reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&);
-  bool on_save_weights(std_srvs::Trigger::Request&,
-                       std_srvs::Trigger::Response&);
+  bool on_save_weights(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&);
 
   ros::NodeHandle nh_, pnh_;
   ros::Subscriber odom_sub_, path_sub_;
@@ -125,8 +123,7 @@ class ControllerNode {
   ros::ServiceServer start_srv_, stop_srv_, reset_srv_, save_srv_;
   ros::Timer timer_, path_timer_;
   boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<nasmc::NasmcGainsConfig>>
-      reconfigure_;
+  std::unique_ptr<dynamic_reconfigure::Server<nasmc::NasmcGainsConfig>> reconfigure_;
 
   // Parameters (config/node.yaml documents each one).
   double odom_timeout_ = 0.3;
@@ -159,7 +156,7 @@ class ControllerNode {
   bool driver_heard_ = false;
   LimitSet limits_in_effect_;
   int last_delay_steps_ = INT_MIN;  // delay reported last; INT_MIN = none yet
-  nasmc_output last_output_{};       // for the ~state of periods without a step
+  nasmc_output last_output_{};      // for the ~state of periods without a step
 
   // Odometry seen so far.
   OdometrySample latest_;
@@ -168,21 +165,21 @@ class ControllerNode {
   double latest_receipt_wall_ = 0;
   bool latest_used_ = false;
   uint64_t rejected_non_finite_ = 0, rejected_backwards_ = 0;
-  uint64_t odometry_skipped_ = 0;  // accepted, replaced before any step used it
-  uint64_t odometry_reused_ = 0;   // steps that used the previous sample again
-  RunningStats odometry_period_;   // header stamp interval of accepted samples
-  double last_now_ = -1;           // ROS time last seen [s]
-  uint64_t time_jumps_ = 0;        // ROS time went backwards
+  uint64_t odometry_skipped_ = 0;           // accepted, replaced before any step used it
+  uint64_t odometry_reused_ = 0;            // steps that used the previous sample again
+  RunningStats odometry_period_;            // header stamp interval of accepted samples
+  double last_now_ = -1;                    // ROS time last seen [s]
+  uint64_t time_jumps_ = 0;                 // ROS time went backwards
   double last_driver_pose_[3] = {0, 0, 0};  // newest pose as the driver gave it
-  OdometryAnchor anchor_;          // driver frame -> the frame of the reference
+  OdometryAnchor anchor_;                   // driver frame -> the frame of the reference
   OdometryJumpLimits jump_limits_;
   OnOdometryReset on_odometry_reset_ = OnOdometryReset::kStop;
   uint64_t odometry_resets_ = 0;
-  bool stopped_by_jump_ = false;   // stopped by a jump until ~start
+  bool stopped_by_jump_ = false;  // stopped by a jump until ~start
 
   // Run state.
   bool running_ = false;
-  bool resume_pending_ = true;  // next step starts from a zero command
+  bool resume_pending_ = true;      // next step starts from a zero command
   ReferenceClock reference_clock_;  // tau: where r_ref is evaluated
   double last_step_stamp_ = -1;
   uint64_t guarded_commands_ = 0;

@@ -27,16 +27,13 @@ std::string format_limit(const SourcedLimit& limit, const char* unit) {
 
 bool DriverLimits::any_known() const {
   for (int i = 0; i < 2; ++i)
-    if (usable(max_speed[i].value) || usable(accel[i].value) ||
-        usable(decel[i].value))
-      return true;
+    if (usable(max_speed[i].value) || usable(accel[i].value) || usable(decel[i].value)) return true;
   return false;
 }
 
 bool DriverLimits::same_values(const DriverLimits& other) const {
   for (int i = 0; i < 2; ++i)
-    if (max_speed[i].value != other.max_speed[i].value ||
-        accel[i].value != other.accel[i].value ||
+    if (max_speed[i].value != other.max_speed[i].value || accel[i].value != other.accel[i].value ||
         decel[i].value != other.decel[i].value)
       return false;
   return true;
@@ -51,8 +48,7 @@ bool LimitSet::same_values(const LimitSet& other) const {
 }
 
 LimitSet combine_limits(const double own_speed[2], const double own_accel[2],
-                        const double urdf_speed[2],
-                        const std::string& urdf_source,
+                        const double urdf_speed[2], const std::string& urdf_source,
                         const DriverLimits& driver) {
   LimitSet out;
   for (int i = 0; i < 2; ++i) {
@@ -74,8 +70,7 @@ std::string describe_limits(const LimitSet& limits) {
          format_limit(limits.max_accel[1], "rad/s^2") + "]";
 }
 
-RosAriaLimitReader::RosAriaLimitReader(std::string descriptions_topic,
-                                       std::string updates_topic)
+RosAriaLimitReader::RosAriaLimitReader(std::string descriptions_topic, std::string updates_topic)
     : fields_{{"trans_accel", false, 0},
               {"trans_decel", true, 0},
               {"rot_accel", false, 1},
@@ -83,8 +78,7 @@ RosAriaLimitReader::RosAriaLimitReader(std::string descriptions_topic,
       descriptions_topic_(std::move(descriptions_topic)),
       updates_topic_(std::move(updates_topic)) {}
 
-bool RosAriaLimitReader::on_description(
-    const dynamic_reconfigure::ConfigDescription& message) {
+bool RosAriaLimitReader::on_description(const dynamic_reconfigure::ConfigDescription& message) {
   heard_description_ = true;
   const DriverLimits before = limits();
   for (Field& f : fields_)
@@ -111,10 +105,8 @@ DriverLimits RosAriaLimitReader::limits() const {
   DriverLimits out;
   for (const Field& f : fields_) {
     SourcedLimit value;
-    if (f.requested > 0)
-      value = {f.requested, updates_topic_ + " " + f.name};
-    else if (f.flash > 0)
-      value = {f.flash, descriptions_topic_ + " dflt " + f.name};
+    if (f.requested > 0) value = {f.requested, updates_topic_ + " " + f.name};
+    else if (f.flash > 0) value = {f.flash, descriptions_topic_ + " dflt " + f.name};
     (f.decel ? out.decel : out.accel)[f.channel] = value;
   }
   return out;

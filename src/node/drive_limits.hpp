@@ -46,8 +46,7 @@ extern const char* const kOwnSettingSource;  // "own setting"
 // the driver's values count only when finite and > 0. On a tie the source
 // named first keeps it: own setting, then URDF, then driver.
 LimitSet combine_limits(const double own_speed[2], const double own_accel[2],
-                        const double urdf_speed[2],
-                        const std::string& urdf_source,
+                        const double urdf_speed[2], const std::string& urdf_source,
                         const DriverLimits& driver);
 
 // "max_speed [0.75 m/s (own setting), 1.745 rad/s (own setting)],
@@ -75,9 +74,9 @@ class RosAriaLimitReader {
 
  private:
   struct Field {
-    const char* name;  // RosAria.cfg parameter
-    bool decel;        // deceleration rather than acceleration
-    int channel;       // 0 linear, 1 angular
+    const char* name;      // RosAria.cfg parameter
+    bool decel;            // deceleration rather than acceleration
+    int channel;           // 0 linear, 1 angular
     double flash = 0;      // dflt of the description
     double requested = 0;  // last positive value of parameter_updates
   };

@@ -16,10 +16,8 @@ struct GainField {
 const GainField kGainFields[] = {
     {"kinematic.gain", 0, &nasmc::NasmcGainsConfig::kinematic_gain_x},
     {"kinematic.gain", 1, &nasmc::NasmcGainsConfig::kinematic_gain_y},
-    {"kinematic.saturation", 0,
-     &nasmc::NasmcGainsConfig::kinematic_saturation_x},
-    {"kinematic.saturation", 1,
-     &nasmc::NasmcGainsConfig::kinematic_saturation_y},
+    {"kinematic.saturation", 0, &nasmc::NasmcGainsConfig::kinematic_saturation_x},
+    {"kinematic.saturation", 1, &nasmc::NasmcGainsConfig::kinematic_saturation_y},
     {"sliding.lambda", 0, &nasmc::NasmcGainsConfig::lambda_linear},
     {"sliding.lambda", 1, &nasmc::NasmcGainsConfig::lambda_angular},
     {"sliding.alpha", 0, &nasmc::NasmcGainsConfig::alpha_linear},
@@ -55,8 +53,7 @@ std::vector<std::string> unmatched_gain_keys() {
   return keys;
 }
 
-void gains_from_settings(const nasmc_settings& s,
-                         nasmc::NasmcGainsConfig* config) {
+void gains_from_settings(const nasmc_settings& s, nasmc::NasmcGainsConfig* config) {
   for (const GainField& f : kGainFields) {
     if (!known_setting(f.key)) continue;
     const std::vector<double> v = nasmc::get_controller_setting(s, f.key);
@@ -66,8 +63,7 @@ void gains_from_settings(const nasmc_settings& s,
 }
 
 nasmc_settings settings_with_gains(const nasmc_settings& current,
-                                   const nasmc::NasmcGainsConfig& config,
-                                   std::string* changes) {
+                                   const nasmc::NasmcGainsConfig& config, std::string* changes) {
   nasmc_settings candidate = current;
   changes->clear();
   for (const GainField& f : kGainFields) {
@@ -79,8 +75,8 @@ nasmc_settings settings_with_gains(const nasmc_settings& current,
     v[i] = wanted;
     nasmc::set_controller_setting(&candidate, f.key, v);
     *changes += " " + std::string(f.key) +
-                (f.channel < 0 ? "" : "[" + std::to_string(f.channel) + "]") +
-                "=" + join_numbers({wanted});
+                (f.channel < 0 ? "" : "[" + std::to_string(f.channel) + "]") + "=" +
+                join_numbers({wanted});
   }
   if (!changes->empty()) nasmc::validate_or_throw(candidate, "dynamic_reconfigure");
   return candidate;

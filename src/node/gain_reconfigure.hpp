@@ -24,8 +24,7 @@ void gains_from_settings(const nasmc_settings& s, nasmc::NasmcGainsConfig* confi
 // differs ("sliding.alpha[0]=20 ..."), empty when nothing does. Throws
 // nasmc::ConfigError (naming the key) when the result is invalid.
 nasmc_settings settings_with_gains(const nasmc_settings& current,
-                                   const nasmc::NasmcGainsConfig& config,
-                                   std::string* changes);
+                                   const nasmc::NasmcGainsConfig& config, std::string* changes);
 
 }  // namespace nasmc_node
 

@@ -32,8 +32,7 @@ int main(int argc, char** argv) {
   }
 
   ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
-  while (ros::ok() && !g_stop_requested)
-    queue->callAvailable(ros::WallDuration(0.01));
+  while (ros::ok() && !g_stop_requested) queue->callAvailable(ros::WallDuration(0.01));
 
   if (ros::ok()) {
     node.publish_zero();

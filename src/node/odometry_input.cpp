@@ -22,21 +22,18 @@ double yaw_from_quaternion(double x, double y, double z, double w) {
   return std::atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z);
 }
 
-OdometryVerdict convert_odometry(const nav_msgs::Odometry& msg,
-                                 const double axle_offset[2],
-                                 double receipt_time, double previous_stamp,
-                                 OdometrySample* out) {
+OdometryVerdict convert_odometry(const nav_msgs::Odometry& msg, const double axle_offset[2],
+                                 double receipt_time, double previous_stamp, OdometrySample* out) {
   const auto& p = msg.pose.pose.position;
   const auto& q = msg.pose.pose.orientation;
   const double psi = yaw_from_quaternion(q.x, q.y, q.z, q.w);
   const double v = msg.twist.twist.linear.x;
   const double w = msg.twist.twist.angular.z;
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(psi) ||
-      !std::isfinite(v) || !std::isfinite(w))
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(psi) || !std::isfinite(v) ||
+      !std::isfinite(w))
     return OdometryVerdict::kNonFinite;
 
-  const double stamp = msg.header.stamp.isZero() ? receipt_time
-                                                 : msg.header.stamp.toSec();
+  const double stamp = msg.header.stamp.isZero() ? receipt_time : msg.header.stamp.toSec();
   if (previous_stamp >= 0) {
     if (stamp < previous_stamp) return OdometryVerdict::kBackwards;
     if (stamp == previous_stamp) return OdometryVerdict::kDuplicate;

@@ -9,16 +9,16 @@ namespace nasmc_node {
 
 // One odometry sample in the controller's terms.
 struct OdometrySample {
-  double stamp = 0;         // [s], header stamp (or receipt time if unset)
+  double stamp = 0;            // [s], header stamp (or receipt time if unset)
   double pose[3] = {0, 0, 0};  // axle midpoint [x, y, psi] in the odom frame
   double speed[2] = {0, 0};    // [linear m/s, angular rad/s]
 };
 
 enum class OdometryVerdict {
   kAccepted,
-  kNonFinite,   // NaN/Inf anywhere in what we use, or a zero quaternion
-  kBackwards,   // stamped before the previous accepted sample
-  kDuplicate,   // same stamp as the previous accepted sample: ignored
+  kNonFinite,  // NaN/Inf anywhere in what we use, or a zero quaternion
+  kBackwards,  // stamped before the previous accepted sample
+  kDuplicate,  // same stamp as the previous accepted sample: ignored
 };
 
 const char* verdict_name(OdometryVerdict v);
@@ -30,14 +30,11 @@ double yaw_from_quaternion(double x, double y, double z, double w);
 // base frame [m] (from the URDF): the controller's pose is the axle's.
 // receipt_time is used when the header stamp is zero. previous_stamp < 0
 // means no sample has been accepted yet.
-OdometryVerdict convert_odometry(const nav_msgs::Odometry& msg,
-                                 const double axle_offset[2],
-                                 double receipt_time, double previous_stamp,
-                                 OdometrySample* out);
+OdometryVerdict convert_odometry(const nav_msgs::Odometry& msg, const double axle_offset[2],
+                                 double receipt_time, double previous_stamp, OdometrySample* out);
 
 // Staleness: true when the sample is older than timeout at time now.
-inline bool odometry_is_stale(double sample_stamp, double now,
-                              double timeout) {
+inline bool odometry_is_stale(double sample_stamp, double now, double timeout) {
   return !(now - sample_stamp <= timeout);
 }
 

@@ -25,9 +25,8 @@ const char* on_odometry_reset_name(OnOdometryReset mode) {
 }
 
 OdometryJump OdometryAnchor::check(const double previous_pose[3], double previous_stamp,
-                                   const double previous_speed[2],
-                                   const double next_pose[3], double next_stamp,
-                                   const OdometryJumpLimits& limits) {
+                                   const double previous_speed[2], const double next_pose[3],
+                                   double next_stamp, const OdometryJumpLimits& limits) {
   OdometryJump j;
   j.gap = next_stamp - previous_stamp;
   j.distance = std::hypot(next_pose[0] - previous_pose[0], next_pose[1] - previous_pose[1]);

@@ -6,15 +6,10 @@
 namespace nasmc_node {
 namespace {
 
-void append_numbers(XmlRpc::XmlRpcValue& v, const std::string& name,
-                    std::vector<double>* out) {
+void append_numbers(XmlRpc::XmlRpcValue& v, const std::string& name, std::vector<double>* out) {
   switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      out->push_back(static_cast<double>(v));
-      return;
-    case XmlRpc::XmlRpcValue::TypeInt:
-      out->push_back(static_cast<int>(v));
-      return;
+    case XmlRpc::XmlRpcValue::TypeDouble: out->push_back(static_cast<double>(v)); return;
+    case XmlRpc::XmlRpcValue::TypeInt: out->push_back(static_cast<int>(v)); return;
     case XmlRpc::XmlRpcValue::TypeBoolean:  // flags such as robust/enabled
       out->push_back(static_cast<bool>(v) ? 1.0 : 0.0);
       return;
@@ -29,42 +24,30 @@ void append_numbers(XmlRpc::XmlRpcValue& v, const std::string& name,
 
 }  // namespace
 
-std::vector<double> xmlrpc_to_doubles(XmlRpc::XmlRpcValue value,
-                                      const std::string& name) {
+std::vector<double> xmlrpc_to_doubles(XmlRpc::XmlRpcValue value, const std::string& name) {
   std::vector<double> out;
   append_numbers(value, name, &out);
-  if (out.empty())
-    throw std::invalid_argument("parameter '" + name + "' is an empty list");
+  if (out.empty()) throw std::invalid_argument("parameter '" + name + "' is an empty list");
   return out;
 }
 
 YAML::Node xmlrpc_to_yaml(XmlRpc::XmlRpcValue value) {
   YAML::Node node;
   switch (value.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      node = static_cast<bool>(value);
-      break;
-    case XmlRpc::XmlRpcValue::TypeInt:
-      node = static_cast<int>(value);
-      break;
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      node = static_cast<double>(value);
-      break;
-    case XmlRpc::XmlRpcValue::TypeString:
-      node = static_cast<std::string>(value);
-      break;
+    case XmlRpc::XmlRpcValue::TypeBoolean: node = static_cast<bool>(value); break;
+    case XmlRpc::XmlRpcValue::TypeInt: node = static_cast<int>(value); break;
+    case XmlRpc::XmlRpcValue::TypeDouble: node = static_cast<double>(value); break;
+    case XmlRpc::XmlRpcValue::TypeString: node = static_cast<std::string>(value); break;
     case XmlRpc::XmlRpcValue::TypeArray:
       node = YAML::Node(YAML::NodeType::Sequence);
-      for (int i = 0; i < value.size(); ++i)
-        node.push_back(xmlrpc_to_yaml(value[i]));
+      for (int i = 0; i < value.size(); ++i) node.push_back(xmlrpc_to_yaml(value[i]));
       break;
     case XmlRpc::XmlRpcValue::TypeStruct:
       node = YAML::Node(YAML::NodeType::Map);
       for (auto it = value.begin(); it != value.end(); ++it)
         node[it->first] = xmlrpc_to_yaml(it->second);
       break;
-    default:
-      break;  // invalid/binary/date: left null, the parser reports the key
+    default: break;  // invalid/binary/date: left null, the parser reports the key
   }
   return node;
 }
@@ -76,34 +59,27 @@ std::string xmlrpc_to_text(XmlRpc::XmlRpcValue value) {
     case XmlRpc::XmlRpcValue::TypeBoolean:
       out << (static_cast<bool>(value) ? "true" : "false");
       break;
-    case XmlRpc::XmlRpcValue::TypeInt:
-      out << static_cast<int>(value);
-      break;
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      out << static_cast<double>(value);
-      break;
+    case XmlRpc::XmlRpcValue::TypeInt: out << static_cast<int>(value); break;
+    case XmlRpc::XmlRpcValue::TypeDouble: out << static_cast<double>(value); break;
     case XmlRpc::XmlRpcValue::TypeString:
       out << '\'' << static_cast<std::string>(value) << '\'';
       break;
     case XmlRpc::XmlRpcValue::TypeArray:
       out << '[';
-      for (int i = 0; i < value.size(); ++i)
-        out << (i ? ", " : "") << xmlrpc_to_text(value[i]);
+      for (int i = 0; i < value.size(); ++i) out << (i ? ", " : "") << xmlrpc_to_text(value[i]);
       out << ']';
       break;
     case XmlRpc::XmlRpcValue::TypeStruct: {
       out << '{';
       bool first = true;
       for (auto it = value.begin(); it != value.end(); ++it) {
-        out << (first ? "" : ", ") << it->first << ": "
-            << xmlrpc_to_text(it->second);
+        out << (first ? "" : ", ") << it->first << ": " << xmlrpc_to_text(it->second);
         first = false;
       }
       out << '}';
       break;
     }
-    default:
-      out << "(unsupported type)";
+    default: out << "(unsupported type)";
   }
   return out.str();
 }
@@ -112,8 +88,7 @@ std::string join_numbers(const std::vector<double>& values) {
   std::ostringstream out;
   out.precision(10);
   if (values.size() != 1) out << '[';
-  for (std::size_t i = 0; i < values.size(); ++i)
-    out << (i ? ", " : "") << values[i];
+  for (std::size_t i = 0; i < values.size(); ++i) out << (i ? ", " : "") << values[i];
   if (values.size() != 1) out << ']';
   return out.str();
 }

@@ -13,8 +13,7 @@ namespace nasmc_node {
 
 // A number or a (nested) list of numbers, flattened row by row. Throws
 // std::invalid_argument naming `name` for anything else (a string, a map).
-std::vector<double> xmlrpc_to_doubles(XmlRpc::XmlRpcValue value,
-                                      const std::string& name);
+std::vector<double> xmlrpc_to_doubles(XmlRpc::XmlRpcValue value, const std::string& name);
 
 // Any parameter tree as YAML (maps, lists, scalars).
 YAML::Node xmlrpc_to_yaml(XmlRpc::XmlRpcValue value);

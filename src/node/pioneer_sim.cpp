@@ -15,20 +15,18 @@ namespace nasmc_node {
 namespace {
 
 // Reads an optional list parameter of exactly n numbers into out.
-void read_vector(const ros::NodeHandle& pnh, const std::string& name,
-                 double* out, int n) {
+void read_vector(const ros::NodeHandle& pnh, const std::string& name, double* out, int n) {
   if (!pnh.hasParam(name)) return;
   std::vector<double> v;
   if (!pnh.getParam(name, v) || static_cast<int>(v.size()) != n)
-    throw std::invalid_argument("~" + name + " must be a list of " +
-                                std::to_string(n) + " numbers");
+    throw std::invalid_argument("~" + name + " must be a list of " + std::to_string(n) +
+                                " numbers");
   for (int i = 0; i < n; ++i) out[i] = v[static_cast<std::size_t>(i)];
 }
 
 }  // namespace
 
-PioneerSim::PioneerSim(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh) {}
+PioneerSim::PioneerSim(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {}
 
 void PioneerSim::init() {
   const nasmc_plant_settings s = init_plant();
@@ -106,41 +104,41 @@ void PioneerSim::read_node_parameters() {
   pnh_.param<std::string>("right_wheel_joint", right_joint_, "right_wheel_joint");
   pnh_.param("wheel_radius", wheel_radius_, 0.0825);
   pnh_.param("track_width", track_width_, 0.33);
-  if (!(real_time_factor_ > 0) || clock_steps_ < 1 || !(cmd_timeout_ > 0) ||
-      !(wheel_radius_ > 0) || !(track_width_ > 0))
+  if (!(real_time_factor_ > 0) || clock_steps_ < 1 || !(cmd_timeout_ > 0) || !(wheel_radius_ > 0) ||
+      !(track_width_ > 0))
     throw std::invalid_argument(
         "~real_time_factor, ~clock_steps_per_sample, ~cmd_timeout, "
         "~wheel_radius and ~track_width must be > 0");
 }
 
 void PioneerSim::log_settings(const nasmc_plant_settings& s) const {
-  ROS_INFO("pioneer_sim: T0 %.3f s, theta [%g %g %g %g %g %g], bias [%g %g], "
-           "cmd timeout %.2f s, commands in steps of %g m/s and %g rad/s, %s",
-           s.t0, s.theta.theta[0], s.theta.theta[1], s.theta.theta[2],
-           s.theta.theta[3], s.theta.theta[4], s.theta.theta[5], s.speed_bias[0],
-           s.speed_bias[1], cmd_timeout_, command_quantum_[0], command_quantum_[1],
-           publish_clock_ ? "publishing /clock" : "timer-driven");
-  ROS_INFO("pioneer_sim: firmware accel %g m/s^2, decel %g m/s^2, rot accel "
-           "%g rad/s^2, rot decel %g rad/s^2; speed limits %g m/s, %g rad/s",
-           flash_.accel[0], flash_.decel[0], flash_.accel[1], flash_.decel[1],
-           s.max_speed[0], s.max_speed[1]);
+  ROS_INFO(
+      "pioneer_sim: T0 %.3f s, theta [%g %g %g %g %g %g], bias [%g %g], "
+      "cmd timeout %.2f s, commands in steps of %g m/s and %g rad/s, %s",
+      s.t0, s.theta.theta[0], s.theta.theta[1], s.theta.theta[2], s.theta.theta[3],
+      s.theta.theta[4], s.theta.theta[5], s.speed_bias[0], s.speed_bias[1], cmd_timeout_,
+      command_quantum_[0], command_quantum_[1],
+      publish_clock_ ? "publishing /clock" : "timer-driven");
+  ROS_INFO(
+      "pioneer_sim: firmware accel %g m/s^2, decel %g m/s^2, rot accel "
+      "%g rad/s^2, rot decel %g rad/s^2; speed limits %g m/s, %g rad/s",
+      flash_.accel[0], flash_.decel[0], flash_.accel[1], flash_.decel[1], s.max_speed[0],
+      s.max_speed[1]);
 }
 
 void PioneerSim::advertise() {
   pose_pub_ = pnh_.advertise<nav_msgs::Odometry>("pose", 20);
-  if (publish_joints_)
-    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 20);
+  if (publish_joints_) joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 20);
   cmd_sub_ = pnh_.subscribe("cmd_vel", 5, &PioneerSim::on_cmd_vel, this,
                             ros::TransportHints().tcpNoDelay());
   enable_srv_ = pnh_.advertiseService("enable_motors", &PioneerSim::on_enable, this);
   disable_srv_ = pnh_.advertiseService("disable_motors", &PioneerSim::on_disable, this);
-  if (publish_clock_)
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
 }
 
 void PioneerSim::start_reconfigure_server() {
-  reconfigure_.reset(new dynamic_reconfigure::Server<nasmc::PioneerSimConfig>(
-      reconfigure_mutex_, pnh_));
+  reconfigure_.reset(
+      new dynamic_reconfigure::Server<nasmc::PioneerSimConfig>(reconfigure_mutex_, pnh_));
   // As RosAria: the values start at 0 ("the robot's own") and the
   // firmware's own values are published as the defaults.
   nasmc::PioneerSimConfig flash;
@@ -151,9 +149,7 @@ void PioneerSim::start_reconfigure_server() {
   flash.rot_decel = flash_.decel[1];
   reconfigure_->setConfigDefault(flash);
   reconfigure_->setCallback(
-      [this](nasmc::PioneerSimConfig& config, uint32_t level) {
-        on_reconfigure(config, level);
-      });
+      [this](nasmc::PioneerSimConfig& config, uint32_t level) { on_reconfigure(config, level); });
 }
 
 void PioneerSim::on_reconfigure(nasmc::PioneerSimConfig& config, uint32_t) {
@@ -162,17 +158,14 @@ void PioneerSim::on_reconfigure(nasmc::PioneerSimConfig& config, uint32_t) {
     double* in_effect;
     const char* name;
   };
-  const Field fields[] = {
-      {config.trans_accel, &firmware_.accel[0], "trans_accel [m/s^2]"},
-      {config.trans_decel, &firmware_.decel[0], "trans_decel [m/s^2]"},
-      {config.rot_accel, &firmware_.accel[1], "rot_accel [rad/s^2]"},
-      {config.rot_decel, &firmware_.decel[1], "rot_decel [rad/s^2]"}};
+  const Field fields[] = {{config.trans_accel, &firmware_.accel[0], "trans_accel [m/s^2]"},
+                          {config.trans_decel, &firmware_.decel[0], "trans_decel [m/s^2]"},
+                          {config.rot_accel, &firmware_.accel[1], "rot_accel [rad/s^2]"},
+                          {config.rot_decel, &firmware_.decel[1], "rot_decel [rad/s^2]"}};
   // 0 or less keeps the firmware as it is, as RosAria does.
   for (const Field& f : fields)
-    if (std::isfinite(f.requested) && f.requested > 0 &&
-        f.requested != *f.in_effect) {
-      ROS_INFO("pioneer_sim: setting %s %g -> %g", f.name, *f.in_effect,
-               f.requested);
+    if (std::isfinite(f.requested) && f.requested > 0 && f.requested != *f.in_effect) {
+      ROS_INFO("pioneer_sim: setting %s %g -> %g", f.name, *f.in_effect, f.requested);
       *f.in_effect = f.requested;
     }
 }
@@ -210,8 +203,8 @@ bool PioneerSim::on_disable(std_srvs::Empty::Request&, std_srvs::Empty::Response
 
 void PioneerSim::step_and_publish(const ros::Time& stamp) {
   double command[2];
-  watchdog_command(last_command_, last_command_time_, stamp.toSec(),
-                   cmd_timeout_, motors_enabled_, command);
+  watchdog_command(last_command_, last_command_time_, stamp.toSec(), cmd_timeout_, motors_enabled_,
+                   command);
   quantize_command(command_quantum_, command);
   plant_step(command);
   nasmc_odometry odom;
@@ -283,13 +276,12 @@ void PioneerSim::on_timer(const ros::TimerEvent& event) {
   }
   for (int i = 1; i < samples; ++i) {
     double command[2];
-    watchdog_command(last_command_, last_command_time_, due, cmd_timeout_,
-                     motors_enabled_, command);
+    watchdog_command(last_command_, last_command_time_, due, cmd_timeout_, motors_enabled_,
+                     command);
     plant_step(command);
   }
   if (samples > 1)
-    ROS_WARN_THROTTLE(5.0, "pioneer_sim: timer %d samples late, caught up",
-                      samples - 1);
+    ROS_WARN_THROTTLE(5.0, "pioneer_sim: timer %d samples late, caught up", samples - 1);
   last_sample_time_ = restart ? due : last_sample_time_ + samples * t0;
   step_and_publish(ros::Time(last_sample_time_));
 }
@@ -329,18 +321,15 @@ void PioneerSim::run() {
     clock_pub_.publish(clock);
     next_wall += wall_sub_step;
     const ros::WallDuration left = next_wall - ros::WallTime::now();
-    if (left > ros::WallDuration(0))
-      left.sleep();
-    else
-      next_wall = ros::WallTime::now();  // fell behind: slow down, never race
+    if (left > ros::WallDuration(0)) left.sleep();
+    else next_wall = ros::WallTime::now();  // fell behind: slow down, never race
     ros::spinOnce();
   };
   step_and_publish(ros::Time(sim_time_));
   ++samples;
   while (ros::ok() && (stop_after_ <= 0 || sim_time_ < stop_after_)) {
     const double sample_start = sim_time_;
-    for (int i = 1; i < clock_steps_ && ros::ok(); ++i)
-      advance_clock(sample_start + i * sub_step);
+    for (int i = 1; i < clock_steps_ && ros::ok(); ++i) advance_clock(sample_start + i * sub_step);
     // Exact sample time, so that rounding does not drift.
     sim_time_ = sample_start + t0;
     step_and_publish(ros::Time(sim_time_));
@@ -348,8 +337,7 @@ void PioneerSim::run() {
     ros::WallDuration(0.5 * sub_step / real_time_factor_).sleep();
     advance_clock(sim_time_);
   }
-  ROS_INFO("pioneer_sim: stopped at sim time %.1f s after %ld samples",
-           sim_time_, samples);
+  ROS_INFO("pioneer_sim: stopped at sim time %.1f s after %ld samples", sim_time_, samples);
 }
 
 }  // namespace nasmc_node

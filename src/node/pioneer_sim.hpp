@@ -24,12 +24,12 @@
 #include <memory>
 #include <string>
 
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <boost/thread/recursive_mutex.hpp>
 
 #include "nasmc/PioneerSimConfig.h"
 #include "nasmc/plant.h"
@@ -72,8 +72,7 @@ class PioneerSim {
   ros::Timer timer_;
   tf2_ros::TransformBroadcaster tf_;
   boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<nasmc::PioneerSimConfig>>
-      reconfigure_;
+  std::unique_ptr<dynamic_reconfigure::Server<nasmc::PioneerSimConfig>> reconfigure_;
 
   nasmc_plant plant_{};
   FirmwareLimits flash_;     // what the firmware starts with (dflt)
@@ -88,9 +87,9 @@ class PioneerSim {
   double real_time_factor_ = 1.0;
   int clock_steps_ = 10;
   bool wait_for_subscribers_ = true;
-  double sim_time_ = 1.0;  // clock master: current /clock [s]
+  double sim_time_ = 1.0;        // clock master: current /clock [s]
   double last_sample_time_ = 0;  // timer mode: due time of the last sample
-  double stop_after_ = 0;  // clock master: stop at this sim time, 0 = never
+  double stop_after_ = 0;        // clock master: stop at this sim time, 0 = never
 
   std::string odom_frame_ = "odom", base_frame_ = "base_link";
   bool publish_tf_ = true;

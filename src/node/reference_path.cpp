@@ -6,8 +6,7 @@
 
 namespace nasmc_node {
 
-bool trajectory_from_path(const nav_msgs::Path& path, nasmc_trajectory* out,
-                          std::string* error) {
+bool trajectory_from_path(const nav_msgs::Path& path, nasmc_trajectory* out, std::string* error) {
   const std::size_t n = path.poses.size();
   if (n == 0) {
     *error = "reference path is empty";
@@ -15,8 +14,8 @@ bool trajectory_from_path(const nav_msgs::Path& path, nasmc_trajectory* out,
   }
   if (n > NASMC_MAX_WAYPOINTS) {
     std::ostringstream m;
-    m << "reference path has " << n << " poses, at most "
-      << NASMC_MAX_WAYPOINTS << " are supported";
+    m << "reference path has " << n << " poses, at most " << NASMC_MAX_WAYPOINTS
+      << " are supported";
     *error = m.str();
     return false;
   }
@@ -28,14 +27,15 @@ bool trajectory_from_path(const nav_msgs::Path& path, nasmc_trajectory* out,
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = path.poses[i].pose.position;
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
-      *error = "reference path pose " + std::to_string(i) +
-               " has a non-finite position";
+      *error = "reference path pose " + std::to_string(i) + " has a non-finite position";
       return false;
     }
     const double time = path.poses[i].header.stamp.toSec() - t_first;
     if (i > 0 && !(time > t.waypoint_time[i - 1])) {
-      *error = "reference path stamps must increase strictly (they are the "
-               "time law); pose " + std::to_string(i) + " does not";
+      *error =
+          "reference path stamps must increase strictly (they are the "
+          "time law); pose " +
+          std::to_string(i) + " does not";
       return false;
     }
     t.waypoint_time[i] = time;
@@ -51,10 +51,8 @@ bool trajectory_from_path(const nav_msgs::Path& path, nasmc_trajectory* out,
   return true;
 }
 
-nav_msgs::Path path_from_trajectory(const nasmc_trajectory& t,
-                                    double duration, double step,
-                                    const std::string& frame_id,
-                                    const ros::Time& start) {
+nav_msgs::Path path_from_trajectory(const nasmc_trajectory& t, double duration, double step,
+                                    const std::string& frame_id, const ros::Time& start) {
   nav_msgs::Path path;
   path.header.frame_id = frame_id;
   path.header.stamp = start;

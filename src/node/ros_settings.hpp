@@ -24,13 +24,11 @@ using ParamLog = std::vector<std::pair<std::string, std::string>>;
 // parameter is an error rather than silently ignored. Throws
 // nasmc::ConfigError naming the parameter.
 nasmc_settings settings_from_params(const ros::NodeHandle& pnh,
-                                    const std::vector<std::string>& node_keys,
-                                    ParamLog* log);
+                                    const std::vector<std::string>& node_keys, ParamLog* log);
 
 // ~trajectory (a mapping as in a scenario's `trajectory:`), or the core's
 // default pentagon when absent. Throws nasmc::ConfigError.
-nasmc_trajectory trajectory_from_params(const ros::NodeHandle& pnh,
-                                        ParamLog* log);
+nasmc_trajectory trajectory_from_params(const ros::NodeHandle& pnh, ParamLog* log);
 
 }  // namespace nasmc_node
 

@@ -9,8 +9,7 @@ double firmware_rate(double applied, double target, double accel, double decel) 
   return slowing ? decel : accel;
 }
 
-void plant_command_leaving(const nasmc_plant& p, const double command[2],
-                           double out[2]) {
+void plant_command_leaving(const nasmc_plant& p, const double command[2], double out[2]) {
   const int n = p.settings.delay_steps + 1;
   for (int i = 0; i < 2; ++i) {
     // The plant writes the new command at queue_head and takes the slot
@@ -26,13 +25,12 @@ void quantize_command(const double quantum[2], double command[2]) {
       command[i] = quantum[i] * std::round(command[i] / quantum[i]);
 }
 
-void apply_firmware_rates(const FirmwareLimits& limits, const double command[2],
-                          nasmc_plant* p) {
+void apply_firmware_rates(const FirmwareLimits& limits, const double command[2], nasmc_plant* p) {
   double leaving[2];
   plant_command_leaving(*p, command, leaving);
   for (int i = 0; i < 2; ++i)
-    p->settings.max_accel[i] = firmware_rate(p->applied[i], leaving[i],
-                                             limits.accel[i], limits.decel[i]);
+    p->settings.max_accel[i] =
+        firmware_rate(p->applied[i], leaving[i], limits.accel[i], limits.decel[i]);
 }
 
 }  // namespace nasmc_node

@@ -22,8 +22,7 @@ double firmware_rate(double applied, double target, double accel, double decel);
 // The command nasmc_plant_step(p, command) takes out of its delay line this
 // sample (command itself without delay; a non-finite one counts as 0, as
 // the plant does).
-void plant_command_leaving(const nasmc_plant& p, const double command[2],
-                           double out[2]);
+void plant_command_leaving(const nasmc_plant& p, const double command[2], double out[2]);
 
 // What reaches a Pioneer's firmware: ARIA sends VEL in whole mm/s and RVEL
 // in whole deg/s (ArMath::roundShort: to the nearest, halves away from
@@ -31,8 +30,7 @@ void plant_command_leaving(const nasmc_plant& p, const double command[2],
 void quantize_command(const double quantum[2], double command[2]);
 
 // Sets p's per-channel rate for the coming nasmc_plant_step(p, command).
-void apply_firmware_rates(const FirmwareLimits& limits, const double command[2],
-                          nasmc_plant* p);
+void apply_firmware_rates(const FirmwareLimits& limits, const double command[2], nasmc_plant* p);
 
 }  // namespace nasmc_node
 

@@ -8,9 +8,8 @@ namespace nasmc_node {
 // The command the robot obeys at time now: zero when the motors are off,
 // the last command is older than timeout (or none came yet), or it is not
 // finite.
-void watchdog_command(const double last_command[2], double last_command_time,
-                      double now, double timeout, bool motors_enabled,
-                      double out[2]);
+void watchdog_command(const double last_command[2], double last_command_time, double now,
+                      double timeout, bool motors_enabled, double out[2]);
 
 }  // namespace nasmc_node
 

@@ -31,10 +31,9 @@ class RunningStats {
   // "n=.. mean=.. std=.. min=.. max=.." in milliseconds.
   std::string summary_ms() const {
     char text[160];
-    std::snprintf(text, sizeof text,
-                  "n=%llu mean=%.3f ms std=%.3f ms min=%.3f ms max=%.3f ms",
-                  static_cast<unsigned long long>(count_), 1e3 * mean_,
-                  1e3 * stddev(), 1e3 * min_, 1e3 * max_);
+    std::snprintf(text, sizeof text, "n=%llu mean=%.3f ms std=%.3f ms min=%.3f ms max=%.3f ms",
+                  static_cast<unsigned long long>(count_), 1e3 * mean_, 1e3 * stddev(), 1e3 * min_,
+                  1e3 * max_);
     return text;
   }
 

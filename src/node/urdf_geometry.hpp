@@ -15,13 +15,13 @@ struct GeometryError : std::runtime_error {
 };
 
 struct DriveGeometry {
-  double wheel_radius = 0;     // [m]
-  double track_width = 0;      // distance between the wheel centres [m]
+  double wheel_radius = 0;         // [m]
+  double track_width = 0;          // distance between the wheel centres [m]
   double axle_offset[2] = {0, 0};  // axle midpoint in the base frame [m]
-  double wheel_max_speed = 0;  // [rad/s]; 0 = the joints give no limit
+  double wheel_max_speed = 0;      // [rad/s]; 0 = the joints give no limit
   // Derived: v_max = r w_max, w_max = 2 r w_max / track. 0 = no limit.
-  double max_linear_speed = 0;   // [m/s]
-  double max_angular_speed = 0;  // [rad/s]
+  double max_linear_speed = 0;        // [m/s]
+  double max_angular_speed = 0;       // [rad/s]
   std::vector<std::string> warnings;  // things worth a ROS_WARN
 };
 
@@ -35,8 +35,7 @@ DriveGeometry drive_geometry_from_urdf(const std::string& urdf_xml,
 
 // The same numbers from plain values (the fallback without a URDF).
 // Throws GeometryError for a non-positive radius or track.
-DriveGeometry drive_geometry_from_values(double wheel_radius,
-                                         double track_width,
+DriveGeometry drive_geometry_from_values(double wheel_radius, double track_width,
                                          double wheel_max_speed);
 
 }  // namespace nasmc_node

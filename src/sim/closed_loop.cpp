@@ -10,11 +10,9 @@
 
 namespace nasmc {
 
-nasmc_settings settings_for_scenario(const Scenario& scenario,
-                                     const std::string& config_path,
+nasmc_settings settings_for_scenario(const Scenario& scenario, const std::string& config_path,
                                      nasmc_controller_type type) {
-  const std::string path =
-      config_path.empty() ? default_config_dir() + "/nasmc.yaml" : config_path;
+  const std::string path = config_path.empty() ? default_config_dir() + "/nasmc.yaml" : config_path;
   nasmc_settings s = load_controller_settings(path);
   s.t0 = scenario.sample_time;
   s.a = scenario.plant.a;
@@ -48,8 +46,8 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
     nasmc_plant_measure(&plant, &odom);
 
     nasmc_input in;
-    nasmc_input_fill(&in, odom.pose, odom.speed, &scenario.trajectory,
-                     time - reference_lag, reference_rate * t0);
+    nasmc_input_fill(&in, odom.pose, odom.speed, &scenario.trajectory, time - reference_lag,
+                     reference_rate * t0);
     double ref_now[2];
     nasmc_trajectory_eval(&scenario.trajectory, time, ref_now);
 
@@ -62,8 +60,7 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
     const double step_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-    const double error =
-        std::hypot(ref_now[0] - plant.point[0], ref_now[1] - plant.point[1]);
+    const double error = std::hypot(ref_now[0] - plant.point[0], ref_now[1] - plant.point[1]);
     metrics.add(time, error, out);
     reference_lag = out.reference_lag;
     reference_rate = out.reference_rate;

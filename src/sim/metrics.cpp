@@ -4,12 +4,10 @@
 
 namespace nasmc {
 
-MetricsAccumulator::MetricsAccumulator(double settle_time, double t0,
-                                       const double max_speed[2])
+MetricsAccumulator::MetricsAccumulator(double settle_time, double t0, const double max_speed[2])
     : settle_time_(settle_time), t0_(t0), max_speed_{max_speed[0], max_speed[1]} {}
 
-void MetricsAccumulator::add(double time, double position_error,
-                             const nasmc_output& out) {
+void MetricsAccumulator::add(double time, double position_error, const nasmc_output& out) {
   m_.steps++;
   if (out.status & NASMC_STATUS_INPUT_REJECTED) m_.rejected_inputs++;
   bool finite = std::isfinite(out.u[0]) && std::isfinite(out.u[1]);

@@ -34,12 +34,14 @@ struct Variant {
 };
 
 const std::vector<Variant>& variants() {
-  static const std::vector<Variant> v = {
-      {"nasmc", NASMC_NASMC, false},        {"nasmc_plain", NASMC_NASMC, true},
-      {"nasmc_gradient", NASMC_NASMC, false, true},
-      {"smc", NASMC_SMC, false},            {"pid", NASMC_PID, false},
-      {"kinematic", NASMC_KINEMATIC, false}, {"adaptive", NASMC_ADAPTIVE, false},
-      {"oracle", NASMC_ORACLE, false}};
+  static const std::vector<Variant> v = {{"nasmc", NASMC_NASMC, false},
+                                         {"nasmc_plain", NASMC_NASMC, true},
+                                         {"nasmc_gradient", NASMC_NASMC, false, true},
+                                         {"smc", NASMC_SMC, false},
+                                         {"pid", NASMC_PID, false},
+                                         {"kinematic", NASMC_KINEMATIC, false},
+                                         {"adaptive", NASMC_ADAPTIVE, false},
+                                         {"oracle", NASMC_ORACLE, false}};
   return v;
 }
 
@@ -65,7 +67,9 @@ std::string json_number(double v) {
 // Several observers behind one.
 class FanOut : public nasmc::StepObserver {
  public:
-  void add(nasmc::StepObserver* o) { if (o) observers_.push_back(o); }
+  void add(nasmc::StepObserver* o) {
+    if (o) observers_.push_back(o);
+  }
   void on_step(const nasmc::StepRecord& r) override {
     for (auto* o : observers_) o->on_step(r);
   }
@@ -92,13 +96,12 @@ class CsvWriter : public nasmc::StepObserver {
     out_ << label_ << ',' << r.step << ',' << r.time << ',' << r.input.pose[0] << ','
          << r.input.pose[1] << ',' << r.input.pose[2] << ',' << r.true_point[0] << ','
          << r.true_point[1] << ',' << r.input.ref[0][0] << ',' << r.input.ref[0][1] << ','
-         << r.input.speed[0] << ',' << r.input.speed[1] << ',' << o.x_ref[0] << ','
-         << o.x_ref[1] << ',' << o.u[0] << ',' << o.u[1] << ',' << o.s[0] << ','
-         << o.s[1] << ',' << o.e[0] << ',' << o.e[1] << ',' << r.position_error << ','
-         << o.f_hat[0] << ',' << o.f_hat[1] << ',' << o.g_hat[0] << ',' << o.g_hat[1]
-         << ',' << o.delta_hat[0] << ',' << o.delta_hat[1] << ',' << o.u_delta[0] << ','
-         << o.u_delta[1] << ',' << o.weight_norm_f << ',' << o.weight_norm_g << ','
-         << o.weight_norm_delta << ',' << o.status << '\n';
+         << r.input.speed[0] << ',' << r.input.speed[1] << ',' << o.x_ref[0] << ',' << o.x_ref[1]
+         << ',' << o.u[0] << ',' << o.u[1] << ',' << o.s[0] << ',' << o.s[1] << ',' << o.e[0] << ','
+         << o.e[1] << ',' << r.position_error << ',' << o.f_hat[0] << ',' << o.f_hat[1] << ','
+         << o.g_hat[0] << ',' << o.g_hat[1] << ',' << o.delta_hat[0] << ',' << o.delta_hat[1] << ','
+         << o.u_delta[0] << ',' << o.u_delta[1] << ',' << o.weight_norm_f << ',' << o.weight_norm_g
+         << ',' << o.weight_norm_delta << ',' << o.status << '\n';
   }
 
  private:
@@ -119,8 +122,8 @@ class LcmObserver : public nasmc::StepObserver {
   void on_step(const nasmc::StepRecord& r) override {
     if (!publisher_.ok()) return;
     const auto start = std::chrono::steady_clock::now();
-    publisher_.publish(static_cast<int64_t>(std::llround(r.time * 1e6)), *r.controller,
-                       r.input, r.output, r.step_time_s);
+    publisher_.publish(static_cast<int64_t>(std::llround(r.time * 1e6)), *r.controller, r.input,
+                       r.output, r.step_time_s);
     while (publisher_.queued() > publisher_.sent() + publisher_.dropped() + 64)
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     std::this_thread::sleep_until(start + std::chrono::duration<double>(period_));
@@ -196,10 +199,10 @@ using Results = std::vector<std::pair<std::string, nasmc::Metrics>>;
 
 void print_json(const nasmc::Scenario& scenario, const Results& results) {
   std::ostringstream os;
-  os << "{\"scenario\": \"" << scenario.name << "\", \"duration_s\": "
-     << json_number(scenario.duration) << ", \"sample_time_s\": "
-     << json_number(scenario.sample_time) << ", \"settle_time_s\": "
-     << json_number(scenario.settle_time) << ", \"controllers\": {";
+  os << "{\"scenario\": \"" << scenario.name
+     << "\", \"duration_s\": " << json_number(scenario.duration)
+     << ", \"sample_time_s\": " << json_number(scenario.sample_time)
+     << ", \"settle_time_s\": " << json_number(scenario.settle_time) << ", \"controllers\": {";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const nasmc::Metrics& m = results[i].second;
     os << (i ? ", " : "") << "\"" << results[i].first << "\": {"
@@ -216,28 +219,23 @@ void print_json(const nasmc::Scenario& scenario, const Results& results) {
        << ", \"rms_speed_error_after_settle\": " << json_number(m.rms_speed_error)
        << ", \"nonfinite_outputs\": " << m.nonfinite_outputs
        << ", \"limit_violations\": " << m.limit_violations
-       << ", \"rejected_inputs\": " << m.rejected_inputs << ", \"steps\": " << m.steps
-       << "}";
+       << ", \"rejected_inputs\": " << m.rejected_inputs << ", \"steps\": " << m.steps << "}";
   }
   os << "}}";
   std::cout << os.str() << std::endl;
 }
 
 void print_table(const nasmc::Scenario& scenario, const Results& results) {
-  std::printf("scenario %s: %.0f s at T0 = %.3f s, metrics after %.0f s\n",
-              scenario.name.c_str(), scenario.duration, scenario.sample_time,
-              scenario.settle_time);
-  std::printf("%-15s %12s %12s %12s %12s %10s %10s %8s\n", "controller",
-              "rms_all_mm", "rms_settl_mm", "max_settl_mm", "final_mm", "iae_m_s",
-              "tv_u", "nonfin");
+  std::printf("scenario %s: %.0f s at T0 = %.3f s, metrics after %.0f s\n", scenario.name.c_str(),
+              scenario.duration, scenario.sample_time, scenario.settle_time);
+  std::printf("%-15s %12s %12s %12s %12s %10s %10s %8s\n", "controller", "rms_all_mm",
+              "rms_settl_mm", "max_settl_mm", "final_mm", "iae_m_s", "tv_u", "nonfin");
   for (const auto& r : results) {
     const nasmc::Metrics& m = r.second;
-    std::printf("%-15s %12.2f %12.2f %12.2f %12.2f %10.4f %10.2f %8ld\n",
-                r.first.c_str(), 1e3 * m.rms_position_error_m,
-                1e3 * m.rms_position_error_after_settle_m,
-                1e3 * m.max_position_error_after_settle_m,
-                1e3 * m.final_position_error_m, m.iae_m_s,
-                m.control_total_variation, m.nonfinite_outputs);
+    std::printf("%-15s %12.2f %12.2f %12.2f %12.2f %10.4f %10.2f %8ld\n", r.first.c_str(),
+                1e3 * m.rms_position_error_m, 1e3 * m.rms_position_error_after_settle_m,
+                1e3 * m.max_position_error_after_settle_m, 1e3 * m.final_position_error_m,
+                m.iae_m_s, m.control_total_variation, m.nonfinite_outputs);
   }
 }
 
@@ -268,8 +266,8 @@ void run(const Options& o, const std::vector<Variant>& chosen) {
   for (const Variant& v : chosen) {
     const nasmc_settings s = variant_settings(v, scenario, o.config_path);
     if (csv) csv->set_label(v.label);
-    results.emplace_back(v.label, nasmc::run_closed_loop(
-                                      scenario, s, observers.empty() ? nullptr : &observers));
+    results.emplace_back(
+        v.label, nasmc::run_closed_loop(scenario, s, observers.empty() ? nullptr : &observers));
   }
   if (o.json) print_json(scenario, results);
   else print_table(scenario, results);

@@ -69,8 +69,8 @@ void draw_lemniscate(Draw& d, double peak_speed, nasmc_trajectory* t, std::strin
   // up so the peak stays at or below the drawn speed
   t->period = std::ceil(2 * kPi * std::sqrt(2.0) * t->size / peak_speed * 100) / 100;
   t->center[0] = t->center[1] = 0.0;
-  *what = "lemniscate half-width " + fmt("%.2f", t->size) + " m, period " +
-          fmt("%.2f", t->period) + " s (peak " + fmt("%.3f", peak_speed) + " m/s)";
+  *what = "lemniscate half-width " + fmt("%.2f", t->size) + " m, period " + fmt("%.2f", t->period) +
+          " s (peak " + fmt("%.3f", peak_speed) + " m/s)";
 }
 
 void draw_waypoints(Draw& d, double speed, double duration, nasmc_trajectory* t,
@@ -128,9 +128,7 @@ const char* sweep_class_name(SweepClass c) {
   }
 }
 
-const char* sweep_mode_name(SweepMode m) {
-  return m == SweepMode::kTold ? "told" : "not_told";
-}
+const char* sweep_mode_name(SweepMode m) { return m == SweepMode::kTold ? "told" : "not_told"; }
 
 // The order of the draws is part of the definition: changing it changes
 // every case of every seed.
@@ -201,8 +199,7 @@ SweepCase draw_sweep_case(std::uint64_t seed, int index) {
     << fmt("%.4f", p.speed_bias[0]) << ", " << fmt("%.4f", p.speed_bias[1]) << "], noise ["
     << fmt("%.4f", p.speed_noise_std[0]) << ", " << fmt("%.4f", p.speed_noise_std[1])
     << "], odometry [" << fmt("%.4f", p.odometry_noise_std[0]) << ", "
-    << fmt("%.4f", p.odometry_noise_std[1]) << ", " << fmt("%.4f", p.odometry_noise_std[2])
-    << "]";
+    << fmt("%.4f", p.odometry_noise_std[1]) << ", " << fmt("%.4f", p.odometry_noise_std[2]) << "]";
   c.summary = s.str();
   sc.name = "sweep_s" + std::to_string(seed) + "_" + std::to_string(index);
   return c;
@@ -215,10 +212,10 @@ Scenario sweep_scenario(const SweepCase& c, SweepMode mode) {
   sc.path = sc.name;
   if (mode == SweepMode::kTold) {
     // the drawn limits are multiples of 1e-3: %.3f is exact
-    sc.controller = YAML::Load("{limits: {max_accel: [" + fmt("%.3f", c.scenario.plant.max_accel[0]) +
-                               ", " + fmt("%.3f", c.scenario.plant.max_accel[1]) +
-                               "]}, delay_steps: " +
-                               std::to_string(c.scenario.plant.delay_steps) + "}");
+    sc.controller =
+        YAML::Load("{limits: {max_accel: [" + fmt("%.3f", c.scenario.plant.max_accel[0]) + ", " +
+                   fmt("%.3f", c.scenario.plant.max_accel[1]) +
+                   "]}, delay_steps: " + std::to_string(c.scenario.plant.delay_steps) + "}");
   } else {
     sc.controller = YAML::Node();
   }
@@ -357,10 +354,10 @@ double control_point_accel_envelope(const nasmc_plant_settings& p) {
 namespace {
 
 struct Jump {
-  double time;  // [s]
-  double gap;   // time to the next jump [s]
-  double size;  // |v_out - v_in| [m/s]
-  double turn;  // angle between v_in and v_out [rad]; 0 if either is zero
+  double time;          // [s]
+  double gap;           // time to the next jump [s]
+  double size;          // |v_out - v_in| [m/s]
+  double turn;          // angle between v_in and v_out [rad]; 0 if either is zero
   double speed_before;  // |v_in| [m/s]
 };
 
@@ -394,8 +391,8 @@ std::vector<Jump> velocity_jumps(const Scenario& sc) {
       const double gap = i + 1 < n ? t.waypoint_time[i + 1] - t.waypoint_time[i] : 1e9;
       const double size = std::hypot(out[0] - in[0], out[1] - in[1]);
       if (size > 0)
-        jumps.push_back({t.waypoint_time[i], gap, size,
-                         angle_between(in[0], in[1], out[0], out[1]), std::hypot(in[0], in[1])});
+        jumps.push_back({t.waypoint_time[i], gap, size, angle_between(in[0], in[1], out[0], out[1]),
+                         std::hypot(in[0], in[1])});
     }
   }
   return jumps;

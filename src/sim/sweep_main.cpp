@@ -78,9 +78,7 @@ std::string trajectory_json(const nasmc_trajectory& t) {
     case NASMC_TRAJ_LEMNISCATE:
       os << ", \"size\": " << num(t.size) << ", \"period\": " << num(t.period);
       break;
-    default:
-      os << ", \"points\": " << t.waypoint_count;
-      break;
+    default: os << ", \"points\": " << t.waypoint_count; break;
   }
   return os.str() + "}";
 }
@@ -215,9 +213,9 @@ void write_case_scenarios(const Plan& plan, const nasmc::SweepCase& c, int index
   for (nasmc::SweepMode mode : plan.modes) {
     const nasmc::Scenario sc = nasmc::sweep_scenario(c, mode);
     std::ofstream out(dir + "/" + sc.name + ".yaml");
-    out << nasmc::scenario_to_yaml(
-        sc, "nasmc_sweep --seed " + std::to_string(plan.options.seed) + ", case " +
-                std::to_string(index) + ", " + nasmc::sweep_mode_name(mode) + ": " + c.summary);
+    out << nasmc::scenario_to_yaml(sc, "nasmc_sweep --seed " + std::to_string(plan.options.seed) +
+                                           ", case " + std::to_string(index) + ", " +
+                                           nasmc::sweep_mode_name(mode) + ": " + c.summary);
     if (!out) throw nasmc::ConfigError("cannot write " + dir + "/" + sc.name + ".yaml");
   }
 }

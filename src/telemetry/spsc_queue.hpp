@@ -24,8 +24,7 @@ inline std::size_t round_up_to_power_of_two(std::size_t n) {
 
 template <typename T>
 class SpscQueue {
-  static_assert(std::is_trivially_copyable<T>::value,
-                "slots are reused without construction");
+  static_assert(std::is_trivially_copyable<T>::value, "slots are reused without construction");
 
  public:
   explicit SpscQueue(std::size_t capacity)
@@ -50,8 +49,7 @@ class SpscQueue {
 
   // Producer: makes the slot returned by try_claim() visible to the consumer.
   void commit() {
-    head_.store(head_.load(std::memory_order_relaxed) + 1,
-                std::memory_order_release);
+    head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
   }
 
   // Consumer: the oldest sample, or nullptr when the queue is empty.
@@ -65,15 +63,11 @@ class SpscQueue {
   }
 
   // Consumer: frees the slot returned by front().
-  void pop() {
-    tail_.store(tail_.load(std::memory_order_relaxed) + 1,
-                std::memory_order_release);
-  }
+  void pop() { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
 
   // Either side, approximate while the other side runs.
   std::size_t size() const {
-    return head_.load(std::memory_order_acquire) -
-           tail_.load(std::memory_order_acquire);
+    return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
   }
 
  private:

@@ -26,16 +26,14 @@ struct Counts {
   unsigned long long reordered = 0;  // sequence not above the previous one
   long long first_sequence = -1;
   long long last_sequence = -1;
-  long long sender_dropped = 0;      // `dropped` of the last message
+  long long sender_dropped = 0;  // `dropped` of the last message
   std::chrono::steady_clock::time_point last_arrival;
 };
 
 void on_message(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   Counts& c = *static_cast<Counts*>(user);
   nasmc_telemetry_t message;
-  if (nasmc_telemetry_t_decode(rbuf->data, 0,
-                               static_cast<int>(rbuf->data_size),
-                               &message) < 0) {
+  if (nasmc_telemetry_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &message) < 0) {
     ++c.undecodable;
     return;
   }
@@ -44,8 +42,7 @@ void on_message(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   if (c.first_sequence < 0) {
     c.first_sequence = message.sequence;
   } else if (message.sequence > c.last_sequence) {
-    c.missing += static_cast<unsigned long long>(message.sequence -
-                                                 c.last_sequence - 1);
+    c.missing += static_cast<unsigned long long>(message.sequence - c.last_sequence - 1);
   } else {
     ++c.reordered;
   }
@@ -75,10 +72,9 @@ int main(int argc, char** argv) {
       url = argv[++i];
     } else if (arg == "--channel" && has_value) {
       channel = argv[++i];
-    } else if (arg == "--duration" && has_value &&
-               parse_double(argv[++i], &duration_s) && duration_s >= 0) {
-    } else if (arg == "--idle" && has_value && parse_double(argv[++i], &idle_s) &&
-               idle_s > 0) {
+    } else if (arg == "--duration" && has_value && parse_double(argv[++i], &duration_s) &&
+               duration_s >= 0) {
+    } else if (arg == "--idle" && has_value && parse_double(argv[++i], &idle_s) && idle_s > 0) {
     } else {
       std::fprintf(stderr,
                    "usage: nasmc_telemetry_count [--url URL] [--channel NAME]"
@@ -91,31 +87,25 @@ int main(int argc, char** argv) {
   }
   lcm_t* lcm = lcm_create(url.c_str());
   if (lcm == nullptr) {
-    std::fprintf(stderr, "nasmc_telemetry_count: cannot open '%s'\n",
-                 url.c_str());
+    std::fprintf(stderr, "nasmc_telemetry_count: cannot open '%s'\n", url.c_str());
     return 1;
   }
   Counts counts;
-  lcm_subscription_t* subscription =
-      lcm_subscribe(lcm, channel.c_str(), on_message, &counts);
+  lcm_subscription_t* subscription = lcm_subscribe(lcm, channel.c_str(), on_message, &counts);
   // Never let LCM's own receive queue be the place where messages vanish.
   lcm_subscription_set_queue_capacity(subscription, 100000);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::printf("nasmc_telemetry_count: listening on %s channel %s\n",
-              url.c_str(), channel.c_str());
+  std::printf("nasmc_telemetry_count: listening on %s channel %s\n", url.c_str(), channel.c_str());
   std::fflush(stdout);
 
   const auto start = std::chrono::steady_clock::now();
   while (!g_interrupted) {
     lcm_handle_timeout(lcm, 100);
     const auto now = std::chrono::steady_clock::now();
-    if (duration_s > 0 &&
-        std::chrono::duration<double>(now - start).count() >= duration_s)
-      break;
+    if (duration_s > 0 && std::chrono::duration<double>(now - start).count() >= duration_s) break;
     if (counts.received > 0 &&
-        std::chrono::duration<double>(now - counts.last_arrival).count() >=
-            idle_s)
+        std::chrono::duration<double>(now - counts.last_arrival).count() >= idle_s)
       break;
   }
   lcm_unsubscribe(lcm, subscription);
@@ -124,14 +114,12 @@ int main(int argc, char** argv) {
   const unsigned long long expected =
       counts.first_sequence < 0
           ? 0
-          : static_cast<unsigned long long>(counts.last_sequence -
-                                            counts.first_sequence + 1);
+          : static_cast<unsigned long long>(counts.last_sequence - counts.first_sequence + 1);
   std::printf(
       "nasmc_telemetry_count: received=%llu expected=%llu missing=%llu "
       "reordered=%llu undecodable=%llu first_sequence=%lld "
       "last_sequence=%lld sender_dropped=%lld\n",
-      counts.received, expected, counts.missing, counts.reordered,
-      counts.undecodable, counts.first_sequence, counts.last_sequence,
-      counts.sender_dropped);
+      counts.received, expected, counts.missing, counts.reordered, counts.undecodable,
+      counts.first_sequence, counts.last_sequence, counts.sender_dropped);
   return 0;
 }

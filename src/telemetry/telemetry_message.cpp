@@ -7,8 +7,7 @@
 
 namespace nasmc {
 
-static_assert(NASMC_NEURONS == 5,
-              "lcmtypes/telemetry_t.lcm sizes Wf and Wdelta for 5 neurons");
+static_assert(NASMC_NEURONS == 5, "lcmtypes/telemetry_t.lcm sizes Wf and Wdelta for 5 neurons");
 
 namespace {
 
@@ -19,11 +18,9 @@ void copy_array(T (&to)[N], const T (&from)[N]) {
 
 }  // namespace
 
-void fill_telemetry_message(int64_t utime, int64_t sequence,
-                            const nasmc_controller& controller,
-                            const nasmc_input& input,
-                            const nasmc_output& output, double step_time_s,
-                            int64_t dropped, nasmc_telemetry_t* message) {
+void fill_telemetry_message(int64_t utime, int64_t sequence, const nasmc_controller& controller,
+                            const nasmc_input& input, const nasmc_output& output,
+                            double step_time_s, int64_t dropped, nasmc_telemetry_t* message) {
   nasmc_telemetry_t& m = *message;
   const nasmc_state& state = controller.state;
   m.utime = utime;

@@ -20,8 +20,7 @@ constexpr std::chrono::milliseconds kIdleSleep{1};
 }  // namespace
 
 struct TelemetryPublisher::Impl {
-  explicit Impl(const TelemetryOptions& opts)
-      : options(opts), queue(opts.queue_capacity) {}
+  explicit Impl(const TelemetryOptions& opts) : options(opts), queue(opts.queue_capacity) {}
 
   TelemetryOptions options;
   telemetry::SpscQueue<nasmc_telemetry_t> queue;
@@ -41,13 +40,10 @@ struct TelemetryPublisher::Impl {
   std::thread thread;
 
   void send(const nasmc_telemetry_t& message) {
-    const int size =
-        nasmc_telemetry_t_encode(encode_buffer.data(), 0,
-                                 static_cast<int>(encode_buffer.size()),
-                                 &message);
-    if (size >= 0 &&
-        lcm_publish(lcm, options.channel.c_str(), encode_buffer.data(),
-                    static_cast<unsigned int>(size)) == 0) {
+    const int size = nasmc_telemetry_t_encode(encode_buffer.data(), 0,
+                                              static_cast<int>(encode_buffer.size()), &message);
+    if (size >= 0 && lcm_publish(lcm, options.channel.c_str(), encode_buffer.data(),
+                                 static_cast<unsigned int>(size)) == 0) {
       sent.fetch_add(1, std::memory_order_relaxed);
     } else {
       send_failed.fetch_add(1, std::memory_order_relaxed);
@@ -69,20 +65,18 @@ struct TelemetryPublisher::Impl {
   }
 };
 
-TelemetryPublisher::TelemetryPublisher(const TelemetryOptions& options)
-    : impl_(new Impl(options)) {
+TelemetryPublisher::TelemetryPublisher(const TelemetryOptions& options) : impl_(new Impl(options)) {
   Impl& d = *impl_;
   const nasmc_telemetry_t sizing_message{};  // fixed-size: any one will do
-  d.encode_buffer.resize(static_cast<std::size_t>(
-      nasmc_telemetry_t_encoded_size(&sizing_message)));
+  d.encode_buffer.resize(static_cast<std::size_t>(nasmc_telemetry_t_encoded_size(&sizing_message)));
   if (options.channel.empty()) {
     d.error = "telemetry: empty LCM channel name";
     return;
   }
   d.lcm = lcm_create(options.url.c_str());
   if (d.lcm == nullptr) {
-    d.error = "telemetry: cannot open LCM URL '" + options.url +
-              "'; telemetry is off, control goes on";
+    d.error =
+        "telemetry: cannot open LCM URL '" + options.url + "'; telemetry is off, control goes on";
     return;
   }
   d.thread = std::thread([&d] { d.run(); });
@@ -107,10 +101,8 @@ bool TelemetryPublisher::ok() const { return impl_->lcm != nullptr; }
 
 const std::string& TelemetryPublisher::error() const { return impl_->error; }
 
-bool TelemetryPublisher::publish(int64_t utime,
-                                 const nasmc_controller& controller,
-                                 const nasmc_input& input,
-                                 const nasmc_output& output,
+bool TelemetryPublisher::publish(int64_t utime, const nasmc_controller& controller,
+                                 const nasmc_input& input, const nasmc_output& output,
                                  double step_time_s) {
   Impl& d = *impl_;
   const int64_t sequence = d.offered++;
@@ -119,8 +111,8 @@ bool TelemetryPublisher::publish(int64_t utime,
     d.refused.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
-  fill_telemetry_message(utime, sequence, controller, input, output,
-                         step_time_s, static_cast<int64_t>(dropped()), slot);
+  fill_telemetry_message(utime, sequence, controller, input, output, step_time_s,
+                         static_cast<int64_t>(dropped()), slot);
   d.queue.commit();
   d.queued.fetch_add(1, std::memory_order_relaxed);
   return true;
@@ -130,9 +122,7 @@ uint64_t TelemetryPublisher::queued() const {
   return impl_->queued.load(std::memory_order_relaxed);
 }
 
-uint64_t TelemetryPublisher::sent() const {
-  return impl_->sent.load(std::memory_order_relaxed);
-}
+uint64_t TelemetryPublisher::sent() const { return impl_->sent.load(std::memory_order_relaxed); }
 
 uint64_t TelemetryPublisher::dropped() const {
   return impl_->refused.load(std::memory_order_relaxed) +

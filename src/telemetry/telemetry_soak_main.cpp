@@ -63,14 +63,12 @@ bool parse_options(int argc, char** argv, Options& o) {
       o.telemetry.channel = argv[++i];
     } else if (arg == "--controller" && has_value) {
       o.controller_name = argv[++i];
-    } else if (arg == "--rate" && has_value && parse_double(argv[++i], &number) &&
-               number > 0 && number <= 10000) {
+    } else if (arg == "--rate" && has_value && parse_double(argv[++i], &number) && number > 0 &&
+               number <= 10000) {
       o.rate_hz = number;
-    } else if (arg == "--duration" && has_value &&
-               parse_double(argv[++i], &number) && number > 0) {
+    } else if (arg == "--duration" && has_value && parse_double(argv[++i], &number) && number > 0) {
       o.duration_s = number;
-    } else if (arg == "--queue" && has_value &&
-               parse_double(argv[++i], &number) && number >= 1) {
+    } else if (arg == "--queue" && has_value && parse_double(argv[++i], &number) && number >= 1) {
       o.telemetry.queue_capacity = static_cast<std::size_t>(number);
     } else {
       return false;
@@ -139,8 +137,7 @@ double step_and_publish(Loop& loop, nasmc::TelemetryPublisher& publisher) {
   struct timespec end;
   clock_gettime(CLOCK_MONOTONIC, &end);
   const double step_time = seconds_between(begin, end);
-  publisher.publish(nasmc::wall_clock_utime(), loop.controller, input, output,
-                    step_time);
+  publisher.publish(nasmc::wall_clock_utime(), loop.controller, input, output, step_time);
   nasmc_plant_step(&loop.plant, output.u);
   return step_time;
 }
@@ -151,8 +148,7 @@ struct PacedRun {
 };
 
 // `steps` steps, each started on the next tick of the period.
-PacedRun run_paced(Loop& loop, nasmc::TelemetryPublisher& publisher, long period_ns,
-                   long steps) {
+PacedRun run_paced(Loop& loop, nasmc::TelemetryPublisher& publisher, long period_ns, long steps) {
   PacedRun run;
   struct timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
@@ -164,8 +160,7 @@ PacedRun run_paced(Loop& loop, nasmc::TelemetryPublisher& publisher, long period
     struct timespec now;
     clock_gettime(CLOCK_MONOTONIC, &now);
     if (is_after(now, next)) ++run.late_steps;
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) ==
-           EINTR) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
     }
   }
   return run;
@@ -192,8 +187,7 @@ int main(int argc, char** argv) {
   const unsigned long long offered = static_cast<unsigned long long>(steps);
   // Let the publishing thread send what the last steps queued (1 s at most)
   // before the counters are read.
-  for (int i = 0; i < 1000 && publisher.sent() + publisher.dropped() < offered;
-       ++i) {
+  for (int i = 0; i < 1000 && publisher.sent() + publisher.dropped() < offered; ++i) {
     struct timespec pause = {0, 1000000L};
     nanosleep(&pause, nullptr);
   }
@@ -205,8 +199,7 @@ int main(int argc, char** argv) {
       "nasmc_telemetry_soak: url=%s channel=%s rate=%.1f Hz duration=%.1f s "
       "opened=%d offered=%llu queued=%llu sent=%llu dropped=%llu "
       "late_steps=%ld max_step_time=%.6f s\n",
-      o.telemetry.url.c_str(), o.telemetry.channel.c_str(), o.rate_hz, o.duration_s,
-      opened ? 1 : 0, offered, queued, sent, dropped, run.late_steps,
-      run.max_step_time);
+      o.telemetry.url.c_str(), o.telemetry.channel.c_str(), o.rate_hz, o.duration_s, opened ? 1 : 0,
+      offered, queued, sent, dropped, run.late_steps, run.max_step_time);
   return 0;
 }

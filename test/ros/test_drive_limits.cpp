@@ -10,11 +10,11 @@
 
 namespace {
 
+using nasmc_node::combine_limits;
 using nasmc_node::DriverLimits;
 using nasmc_node::LimitSet;
-using nasmc_node::RosAriaLimitReader;
-using nasmc_node::combine_limits;
 using nasmc_node::p2os_limits;
+using nasmc_node::RosAriaLimitReader;
 
 const double kOwnSpeed[2] = {0.75, 1.745};
 const double kOwnAccel[2] = {1.0, 5.0};
@@ -30,21 +30,18 @@ dynamic_reconfigure::DoubleParameter param(const char* name, double value) {
 }
 
 // What RosAria publishes for a robot whose flash holds these values.
-dynamic_reconfigure::ConfigDescription description(double trans_accel,
-                                                   double trans_decel,
-                                                   double rot_accel,
-                                                   double rot_decel) {
+dynamic_reconfigure::ConfigDescription description(double trans_accel, double trans_decel,
+                                                   double rot_accel, double rot_decel) {
   dynamic_reconfigure::ConfigDescription d;
-  d.dflt.doubles = {param("trans_accel", trans_accel),
-                    param("trans_decel", trans_decel),
-                    param("lat_accel", 0.0), param("lat_decel", 0.0),
-                    param("rot_accel", rot_accel), param("rot_decel", rot_decel)};
+  d.dflt.doubles = {param("trans_accel", trans_accel), param("trans_decel", trans_decel),
+                    param("lat_accel", 0.0),           param("lat_decel", 0.0),
+                    param("rot_accel", rot_accel),     param("rot_decel", rot_decel)};
   d.max.doubles = {param("trans_accel", 2.0), param("rot_accel", 6.98)};
   return d;
 }
 
-dynamic_reconfigure::Config update(double trans_accel, double trans_decel,
-                                   double rot_accel, double rot_decel) {
+dynamic_reconfigure::Config update(double trans_accel, double trans_decel, double rot_accel,
+                                   double rot_decel) {
   dynamic_reconfigure::Config c;
   c.doubles = {param("trans_accel", trans_accel), param("trans_decel", trans_decel),
                param("rot_accel", rot_accel), param("rot_decel", rot_decel)};

@@ -6,16 +6,15 @@
 
 #include "odometry_input.hpp"
 
+using nasmc_node::convert_odometry;
 using nasmc_node::OdometrySample;
 using nasmc_node::OdometryVerdict;
-using nasmc_node::convert_odometry;
 
 namespace {
 
 const double kNoOffset[2] = {0, 0};
 
-nav_msgs::Odometry make_odometry(double stamp, double x, double y, double yaw,
-                                 double v, double w) {
+nav_msgs::Odometry make_odometry(double stamp, double x, double y, double yaw, double v, double w) {
   nav_msgs::Odometry m;
   m.header.stamp = ros::Time(stamp);
   m.pose.pose.position.x = x;
@@ -31,9 +30,9 @@ nav_msgs::Odometry make_odometry(double stamp, double x, double y, double yaw,
 
 TEST(OdometryInput, ConvertsPoseYawAndSpeeds) {
   OdometrySample s;
-  ASSERT_EQ(OdometryVerdict::kAccepted,
-            convert_odometry(make_odometry(5.0, 1.0, -2.0, 2.5, 0.3, -0.4),
-                             kNoOffset, 99.0, -1.0, &s));
+  ASSERT_EQ(
+      OdometryVerdict::kAccepted,
+      convert_odometry(make_odometry(5.0, 1.0, -2.0, 2.5, 0.3, -0.4), kNoOffset, 99.0, -1.0, &s));
   EXPECT_DOUBLE_EQ(5.0, s.stamp);
   EXPECT_DOUBLE_EQ(1.0, s.pose[0]);
   EXPECT_DOUBLE_EQ(-2.0, s.pose[1]);
@@ -44,9 +43,9 @@ TEST(OdometryInput, ConvertsPoseYawAndSpeeds) {
 
 TEST(OdometryInput, YawIsScaleInvariantAndRejectsZeroQuaternion) {
   const double yaw = -1.2;
-  EXPECT_NEAR(yaw, nasmc_node::yaw_from_quaternion(0, 0, 3 * std::sin(0.5 * yaw),
-                                                   3 * std::cos(0.5 * yaw)),
-              1e-12);
+  EXPECT_NEAR(
+      yaw, nasmc_node::yaw_from_quaternion(0, 0, 3 * std::sin(0.5 * yaw), 3 * std::cos(0.5 * yaw)),
+      1e-12);
   EXPECT_TRUE(std::isnan(nasmc_node::yaw_from_quaternion(0, 0, 0, 0)));
 }
 
@@ -54,8 +53,7 @@ TEST(OdometryInput, AxleOffsetIsRotatedByHeading) {
   const double offset[2] = {0.1, 0.0};
   OdometrySample s;
   ASSERT_EQ(OdometryVerdict::kAccepted,
-            convert_odometry(make_odometry(1.0, 0, 0, M_PI / 2, 0, 0), offset,
-                             0, -1.0, &s));
+            convert_odometry(make_odometry(1.0, 0, 0, M_PI / 2, 0, 0), offset, 0, -1.0, &s));
   EXPECT_NEAR(0.0, s.pose[0], 1e-12);
   EXPECT_NEAR(0.1, s.pose[1], 1e-12);
 }
@@ -75,8 +73,7 @@ TEST(OdometryInput, RejectsNonFiniteValues) {
             convert_odometry(make_odometry(1, 0, 0, 0, 0, -inf), kNoOffset, 0, -1, &s));
   nav_msgs::Odometry bad_q = make_odometry(1, 0, 0, 0, 0, 0);
   bad_q.pose.pose.orientation.w = nan;
-  EXPECT_EQ(OdometryVerdict::kNonFinite,
-            convert_odometry(bad_q, kNoOffset, 0, -1, &s));
+  EXPECT_EQ(OdometryVerdict::kNonFinite, convert_odometry(bad_q, kNoOffset, 0, -1, &s));
   EXPECT_EQ(42, s.pose[0]) << "a rejected message must not touch the output";
 }
 

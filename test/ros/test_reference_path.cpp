@@ -25,8 +25,7 @@ nav_msgs::Path make_path(const std::vector<double>& stamps) {
 TEST(ReferencePath, StampsBecomeRelativeWaypointTimes) {
   nasmc_trajectory t;
   std::string error;
-  ASSERT_TRUE(nasmc_node::trajectory_from_path(make_path({100, 102, 106}), &t, &error))
-      << error;
+  ASSERT_TRUE(nasmc_node::trajectory_from_path(make_path({100, 102, 106}), &t, &error)) << error;
   EXPECT_EQ(NASMC_TRAJ_WAYPOINTS, t.type);
   ASSERT_EQ(3, t.waypoint_count);
   EXPECT_DOUBLE_EQ(0.0, t.waypoint_time[0]);
@@ -56,8 +55,7 @@ TEST(ReferencePath, RefusesBadPaths) {
 TEST(ReferencePath, SampledTrajectoryStartsAtTheStart) {
   nasmc_trajectory t;
   nasmc_trajectory_default(&t);
-  const nav_msgs::Path p =
-      nasmc_node::path_from_trajectory(t, 10.0, 0.5, "odom", ros::Time(3.0));
+  const nav_msgs::Path p = nasmc_node::path_from_trajectory(t, 10.0, 0.5, "odom", ros::Time(3.0));
   ASSERT_EQ(21u, p.poses.size());
   double start[2];
   nasmc_trajectory_eval(&t, 0.0, start);

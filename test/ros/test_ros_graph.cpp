@@ -83,10 +83,13 @@ TEST(Tracking, RmsErrorAfterSettleIsBounded) {
     m->end_time = param("end_time", 100);
     m->sub = nh.subscribe(topic, 100, &TrackingMonitor::on_state, m);
   }
-  const bool done = wait_for([&] {
-    for (auto& r : robots) if (!r->finished()) return false;
-    return true;
-  }, param("wall_timeout", 120));
+  const bool done = wait_for(
+      [&] {
+        for (auto& r : robots)
+          if (!r->finished()) return false;
+        return true;
+      },
+      param("wall_timeout", 120));
   for (std::size_t i = 0; i < robots.size(); ++i) {
     TrackingMonitor& r = *robots[i];
     SCOPED_TRACE(topics[i]);
@@ -95,9 +98,10 @@ TEST(Tracking, RmsErrorAfterSettleIsBounded) {
     EXPECT_LT(r.rms(), bound) << "max error " << r.max_error << " m";
     EXPECT_EQ(0, r.non_finite);
     EXPECT_EQ(0, r.beyond_limits);
-    std::printf("%s: RMS position error %.4f m (max %.4f m) over %ld steps "
-                "between %.0f s and %.0f s\n", topics[i].c_str(), r.rms(),
-                r.max_error, r.samples, r.settle_time, r.end_time);
+    std::printf(
+        "%s: RMS position error %.4f m (max %.4f m) over %ld steps "
+        "between %.0f s and %.0f s\n",
+        topics[i].c_str(), r.rms(), r.max_error, r.samples, r.settle_time, r.end_time);
   }
 }
 
@@ -123,7 +127,9 @@ class FaultyRelay {
     mode_ = m;
   }
 
-  struct Command { double time, v, w; };
+  struct Command {
+    double time, v, w;
+  };
 
   std::mutex mutex_;
   Mode mode_ = Mode::kPass;
@@ -141,8 +147,7 @@ class FaultyRelay {
         last_passed_stamp_ = msg->header.stamp.toSec();
         out_.publish(copy);
         return;
-      case Mode::kDrop:
-        return;
+      case Mode::kDrop: return;
       case Mode::kNonFinite:
         copy.pose.pose.position.x = std::nan("");
         copy.twist.twist.angular.z = INFINITY;
@@ -159,8 +164,7 @@ class FaultyRelay {
   }
   void on_cmd(const geometry_msgs::Twist::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!std::isfinite(msg->linear.x) || !std::isfinite(msg->angular.z))
-      ++non_finite_commands_;
+    if (!std::isfinite(msg->linear.x) || !std::isfinite(msg->angular.z)) ++non_finite_commands_;
     commands_.push_back({ros::Time::now().toSec(), msg->linear.x, msg->angular.z});
   }
   void on_state(const nasmc::ControllerState::ConstPtr& msg) {
@@ -173,8 +177,7 @@ class FaultyRelay {
 };
 
 bool wait_sim_until(double sim_time, double wall_timeout) {
-  return wait_for([&] { return ros::Time::now().toSec() >= sim_time; },
-                  wall_timeout);
+  return wait_for([&] { return ros::Time::now().toSec() >= sim_time; }, wall_timeout);
 }
 
 }  // namespace
@@ -222,16 +225,14 @@ TEST(OdometryFaults, StopNonFiniteAndBackwards) {
     EXPECT_EQ(0, moving_in_gap) << "non-zero commands during the gap";
     bool resumed = false;
     for (const auto& c : relay.commands_)
-      if (c.time > gap_end && c.time < gap_end + 1.0 && (c.v != 0 || c.w != 0))
-        resumed = true;
+      if (c.time > gap_end && c.time < gap_end + 1.0 && (c.v != 0 || c.w != 0)) resumed = true;
     EXPECT_TRUE(resumed) << "no motion within 1 s of odometry returning";
     std::printf("odometry gap: first zero %.3f s after the last odometry\n",
                 first_zero - last_stamp);
   }
 
   // 2. Non-finite odometry for 0.5 s, then 3. stale-stamped odometry.
-  const FaultyRelay::Mode faults[] = {FaultyRelay::Mode::kNonFinite,
-                                      FaultyRelay::Mode::kBackwards};
+  const FaultyRelay::Mode faults[] = {FaultyRelay::Mode::kNonFinite, FaultyRelay::Mode::kBackwards};
   const uint8_t expected_fault[] = {nasmc::ControllerState::FAULT_NON_FINITE,
                                     nasmc::ControllerState::FAULT_BACKWARDS};
   for (int f = 0; f < 2; ++f) {
@@ -246,8 +247,7 @@ TEST(OdometryFaults, StopNonFiniteAndBackwards) {
     bool fault_reported = false;
     for (const auto& s : relay.states_) {
       const double t = s.header.stamp.toSec();
-      if (t > fault_start + 2 * t0 && t < fault_end &&
-          s.odometry_fault == expected_fault[f]) {
+      if (t > fault_start + 2 * t0 && t < fault_end && s.odometry_fault == expected_fault[f]) {
         fault_reported = true;
         for (int i = 0; i < 2; ++i) EXPECT_EQ(0.0, s.u[i]);
       }

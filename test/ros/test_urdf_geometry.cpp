@@ -7,9 +7,9 @@
 
 #include "urdf_geometry.hpp"
 
+using nasmc_node::drive_geometry_from_urdf;
 using nasmc_node::DriveGeometry;
 using nasmc_node::GeometryError;
-using nasmc_node::drive_geometry_from_urdf;
 
 namespace {
 
@@ -32,10 +32,8 @@ std::string robot(double radius_left, double radius_right, double axle_x,
       << "<origin xyz=\"" << axle_x << " " << y << " 0.05\"/>"
       << "<axis xyz=\"0 1 0\"/>" << limit << "</joint>"
       << "<link name=\"" << side << "\"><collision><geometry>";
-    if (geometry == "cylinder")
-      s << "<cylinder radius=\"" << r << "\" length=\"0.03\"/>";
-    else
-      s << "<box size=\"0.1 0.1 0.1\"/>";
+    if (geometry == "cylinder") s << "<cylinder radius=\"" << r << "\" length=\"0.03\"/>";
+    else s << "<box size=\"0.1 0.1 0.1\"/>";
     s << "</geometry></collision></link>";
     return s.str();
   };
@@ -62,8 +60,8 @@ void expect_geometry_error(const std::string& xml, const std::string& word) {
 TEST(UrdfGeometry, ShippedPioneer2dx) {
   const std::string xml = read_file(NASMC_URDF_DIR "/pioneer2dx.urdf");
   ASSERT_FALSE(xml.empty());
-  const DriveGeometry g = drive_geometry_from_urdf(
-      xml, "left_wheel_joint", "right_wheel_joint", "base_link");
+  const DriveGeometry g =
+      drive_geometry_from_urdf(xml, "left_wheel_joint", "right_wheel_joint", "base_link");
   EXPECT_DOUBLE_EQ(0.0825, g.wheel_radius);
   EXPECT_NEAR(0.33, g.track_width, 1e-12);
   EXPECT_NEAR(0.0, g.axle_offset[0], 1e-12);
@@ -75,8 +73,8 @@ TEST(UrdfGeometry, ShippedPioneer2dx) {
 }
 
 TEST(UrdfGeometry, ComposesTheJointChainToTheBaseFrame) {
-  const DriveGeometry g = drive_geometry_from_urdf(
-      robot(0.1, 0.1, -0.05), "left_joint", "right_joint", "base_link");
+  const DriveGeometry g =
+      drive_geometry_from_urdf(robot(0.1, 0.1, -0.05), "left_joint", "right_joint", "base_link");
   EXPECT_NEAR(0.4, g.track_width, 1e-12);
   EXPECT_NEAR(0.05, g.axle_offset[0], 1e-12);  // 0.1 body - 0.05 wheel
   EXPECT_NEAR(0.0, g.axle_offset[1], 1e-12);
@@ -85,8 +83,8 @@ TEST(UrdfGeometry, ComposesTheJointChainToTheBaseFrame) {
 }
 
 TEST(UrdfGeometry, MissingVelocityLimitIsAWarningNotALimit) {
-  const DriveGeometry g = drive_geometry_from_urdf(
-      robot(0.1, 0.1, 0, ""), "left_joint", "right_joint", "base_link");
+  const DriveGeometry g =
+      drive_geometry_from_urdf(robot(0.1, 0.1, 0, ""), "left_joint", "right_joint", "base_link");
   EXPECT_EQ(0.0, g.max_linear_speed);
   EXPECT_EQ(0.0, g.max_angular_speed);
   EXPECT_FALSE(g.warnings.empty());

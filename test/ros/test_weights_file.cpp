@@ -24,9 +24,7 @@ Weights sample_weights() {
   return w;
 }
 
-std::string temp_path(const char* name) {
-  return std::string(::testing::TempDir()) + "/" + name;
-}
+std::string temp_path(const char* name) { return std::string(::testing::TempDir()) + "/" + name; }
 
 void expect_error_mentions(const std::string& text, const std::string& word) {
   try {

@@ -54,8 +54,7 @@ class ClosedLoop {
     plant_settings.t0 = settings.t0;
     plant_settings.a = settings.a;
     char message[256];
-    init_ok_ = init_ok_ && nasmc_plant_init(&plant_, &plant_settings, message,
-                                            sizeof message) == 0;
+    init_ok_ = init_ok_ && nasmc_plant_init(&plant_, &plant_settings, message, sizeof message) == 0;
     nasmc_trajectory_default(&trajectory_);
   }
 
@@ -105,14 +104,12 @@ class TelemetryCollector {
   bool ok() const { return lcm_ != nullptr; }
 
   // Waits until count messages arrived or the timeout passed.
-  std::vector<nasmc_telemetry_t> wait_for(std::size_t count,
-                                          std::chrono::milliseconds timeout) {
+  std::vector<nasmc_telemetry_t> wait_for(std::size_t count, std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (messages_.size() >= count ||
-            std::chrono::steady_clock::now() > deadline)
+        if (messages_.size() >= count || std::chrono::steady_clock::now() > deadline)
           return messages_;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -124,9 +121,7 @@ class TelemetryCollector {
   static void on_message(const lcm_recv_buf_t* rbuf, const char*, void* user) {
     auto* self = static_cast<TelemetryCollector*>(user);
     nasmc_telemetry_t message;
-    if (nasmc_telemetry_t_decode(rbuf->data, 0,
-                                 static_cast<int>(rbuf->data_size),
-                                 &message) < 0) {
+    if (nasmc_telemetry_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &message) < 0) {
       ++self->undecodable_;
       return;
     }

@@ -16,8 +16,7 @@ namespace {
 constexpr int kSteps = 400;  // 40 s of the pentagon at T0 = 0.1 s
 constexpr int64_t kStartUtime = 1700000000000000;
 
-void expect_pair_eq(const double (&got)[2], const double (&want)[2],
-                    const char* field, int step) {
+void expect_pair_eq(const double (&got)[2], const double (&want)[2], const char* field, int step) {
   EXPECT_EQ(got[0], want[0]) << field << "[0] at step " << step;
   EXPECT_EQ(got[1], want[1]) << field << "[1] at step " << step;
 }
@@ -42,8 +41,8 @@ TEST(TelemetryClosedLoop, SubscriberGetsEveryStepWithTheCoreState) {
     for (int k = 0; k < kSteps; ++k) {
       steps.push_back(loop.step());
       const auto& s = steps.back();
-      ASSERT_TRUE(publisher.publish(kStartUtime + k * 100000, s.controller,
-                                    s.input, s.output, 1e-6 * k));
+      ASSERT_TRUE(
+          publisher.publish(kStartUtime + k * 100000, s.controller, s.input, s.output, 1e-6 * k));
       // Faster than real time, slow enough not to overrun socket buffers.
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
@@ -91,10 +90,8 @@ TEST(TelemetryClosedLoop, SubscriberGetsEveryStepWithTheCoreState) {
     EXPECT_EQ(m.reference_rate, s.output.reference_rate) << k;
     EXPECT_EQ(m.reference_lag, s.output.reference_lag) << k;
     EXPECT_EQ(0, std::memcmp(m.Wf, state.w_f, sizeof m.Wf)) << "Wf at " << k;
-    EXPECT_EQ(0, std::memcmp(m.Wdelta, state.w_delta, sizeof m.Wdelta))
-        << "Wdelta at " << k;
-    if (k > 0 && std::memcmp(m.Wf, got[0].Wf, sizeof m.Wf) != 0)
-      weights_moved = true;
+    EXPECT_EQ(0, std::memcmp(m.Wdelta, state.w_delta, sizeof m.Wdelta)) << "Wdelta at " << k;
+    if (k > 0 && std::memcmp(m.Wf, got[0].Wf, sizeof m.Wf) != 0) weights_moved = true;
   }
   EXPECT_TRUE(weights_moved);
   EXPECT_GT(got.back().controller_steps, got.front().controller_steps);

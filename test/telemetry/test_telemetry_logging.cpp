@@ -27,8 +27,8 @@ std::string find_log(const std::string& dir, const std::string& prefix) {
   if (d == nullptr) return found;
   while (dirent* e = readdir(d)) {
     const std::string name = e->d_name;
-    if (name.compare(0, prefix.size() + 1, prefix + "-") == 0 &&
-        name.size() > 7 && name.compare(name.size() - 7, 7, ".lcmlog") == 0)
+    if (name.compare(0, prefix.size() + 1, prefix + "-") == 0 && name.size() > 7 &&
+        name.compare(name.size() - 7, 7, ".lcmlog") == 0)
       found = dir + "/" + name;
   }
   closedir(d);
@@ -46,8 +46,7 @@ TEST(TelemetryLogging, LauncherRecordsEveryStepIntoADatedLog) {
   ASSERT_FALSE(log.empty()) << "no " << g_prefix << "-*.lcmlog in " << g_log_dir;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
-  const std::string channel =
-      "NASMC_TELEMETRY_" + nasmc_test::unique_channel("LOGGING");
+  const std::string channel = "NASMC_TELEMETRY_" + nasmc_test::unique_channel("LOGGING");
   // The default channel filter records NASMC_TELEMETRY*; this one is not.
   const std::string ignored = nasmc_test::unique_channel("OTHER");
   nasmc::TelemetryOptions options;
@@ -85,8 +84,7 @@ TEST(TelemetryLogging, LauncherRecordsEveryStepIntoADatedLog) {
     while (lcm_eventlog_event_t* event = lcm_eventlog_read_next_event(reader)) {
       const std::string name(event->channel, event->channellen);
       nasmc_telemetry_t m;
-      if (name == channel &&
-          nasmc_telemetry_t_decode(event->data, 0, event->datalen, &m) >= 0 &&
+      if (name == channel && nasmc_telemetry_t_decode(event->data, 0, event->datalen, &m) >= 0 &&
           m.utime < kSteps) {
         contiguous = contiguous && m.sequence == recorded;
         ++recorded;
@@ -109,8 +107,7 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   // rostest appends __name:= and __log:= after these arguments.
   if (argc < 4) {
-    std::fprintf(stderr,
-                 "usage: test_telemetry_logging LOG_DIR LCM_URL LOG_PREFIX\n");
+    std::fprintf(stderr, "usage: test_telemetry_logging LOG_DIR LCM_URL LOG_PREFIX\n");
     return 2;
   }
   g_log_dir = argv[1];

@@ -36,10 +36,9 @@ struct DistinctStep {
     for (double& s : input.speed) s = next();
     for (auto& r : input.ref)
       for (double& c : r) c = next();
-    double* outputs[] = {output.u,         output.x_ref,  output.x_ref_next,
-                         output.e,         output.s,      output.pose_error,
-                         output.f_hat,     output.g_hat,  output.delta_hat,
-                         output.u_delta};
+    double* outputs[] = {output.u,         output.x_ref,      output.x_ref_next, output.e,
+                         output.s,         output.pose_error, output.f_hat,      output.g_hat,
+                         output.delta_hat, output.u_delta};
     for (double* o : outputs) {
       o[0] = next();
       o[1] = next();
@@ -62,8 +61,8 @@ struct DistinctStep {
 TEST(TelemetryMessage, FillCopiesEveryFieldOfTheStep) {
   const DistinctStep step;
   nasmc_telemetry_t m{};
-  nasmc::fill_telemetry_message(123456789, 17, step.controller, step.input,
-                                step.output, 0.00125, 3, &m);
+  nasmc::fill_telemetry_message(123456789, 17, step.controller, step.input, step.output, 0.00125, 3,
+                                &m);
   EXPECT_EQ(m.utime, 123456789);
   EXPECT_EQ(m.sequence, 17);
   EXPECT_EQ(m.mode, NASMC_ADAPTIVE);
@@ -113,27 +112,21 @@ TEST(TelemetryMessage, FillCopiesEveryFieldOfTheStep) {
 TEST(TelemetryMessage, EncodingRoundTripsBitForBit) {
   const DistinctStep step;
   nasmc_telemetry_t sent{};
-  nasmc::fill_telemetry_message(-5, 1LL << 40, step.controller, step.input,
-                                step.output, 1e-300, 0, &sent);
-  std::vector<uint8_t> wire(
-      static_cast<std::size_t>(nasmc_telemetry_t_encoded_size(&sent)));
-  ASSERT_EQ(nasmc_telemetry_t_encode(wire.data(), 0,
-                                     static_cast<int>(wire.size()), &sent),
+  nasmc::fill_telemetry_message(-5, 1LL << 40, step.controller, step.input, step.output, 1e-300, 0,
+                                &sent);
+  std::vector<uint8_t> wire(static_cast<std::size_t>(nasmc_telemetry_t_encoded_size(&sent)));
+  ASSERT_EQ(nasmc_telemetry_t_encode(wire.data(), 0, static_cast<int>(wire.size()), &sent),
             static_cast<int>(wire.size()));
   nasmc_telemetry_t back{};
-  ASSERT_EQ(nasmc_telemetry_t_decode(wire.data(), 0,
-                                     static_cast<int>(wire.size()), &back),
+  ASSERT_EQ(nasmc_telemetry_t_decode(wire.data(), 0, static_cast<int>(wire.size()), &back),
             static_cast<int>(wire.size()));
   std::vector<uint8_t> again(wire.size());
-  nasmc_telemetry_t_encode(again.data(), 0, static_cast<int>(again.size()),
-                           &back);
+  nasmc_telemetry_t_encode(again.data(), 0, static_cast<int>(again.size()), &back);
   EXPECT_EQ(wire, again);
   EXPECT_EQ(back.sequence, 1LL << 40);
   EXPECT_EQ(back.step_time, 1e-300);
   // A truncated buffer must be refused, not read past its end.
-  EXPECT_LT(nasmc_telemetry_t_decode(wire.data(), 0,
-                                     static_cast<int>(wire.size()) - 1, &back),
-            0);
+  EXPECT_LT(nasmc_telemetry_t_decode(wire.data(), 0, static_cast<int>(wire.size()) - 1, &back), 0);
 }
 
 TEST(TelemetryPublisher, UnopenableUrlIsAWarningAndEverySampleIsDropped) {
@@ -145,8 +138,7 @@ TEST(TelemetryPublisher, UnopenableUrlIsAWarningAndEverySampleIsDropped) {
     EXPECT_FALSE(publisher.ok()) << url;
     EXPECT_NE(publisher.error().find(url), std::string::npos) << url;
     for (int i = 0; i < 10; ++i)
-      EXPECT_FALSE(publisher.publish(i, step.controller, step.input,
-                                     step.output, 0.0));
+      EXPECT_FALSE(publisher.publish(i, step.controller, step.input, step.output, 0.0));
     EXPECT_EQ(publisher.queued(), 0u);
     EXPECT_EQ(publisher.sent(), 0u);
     EXPECT_EQ(publisher.dropped(), 10u);
@@ -177,18 +169,13 @@ TEST(TelemetryPublisher, FullQueueDropsAndCountsWithoutBlocking) {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < kSamples; ++i) {
     const auto before = std::chrono::steady_clock::now();
-    accepted += publisher.publish(i, step.controller, step.input, step.output,
-                                  0.0)
-                    ? 1
-                    : 0;
+    accepted += publisher.publish(i, step.controller, step.input, step.output, 0.0) ? 1 : 0;
     const double took =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - before)
-            .count();
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
     if (took > slowest_publish_s) slowest_publish_s = took;
   }
   const double total_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // A publish() that waited for the network would take at least one send
   // per sample; the flood outruns the publishing thread by far instead.
   EXPECT_GT(kSamples - accepted, 0);
@@ -196,12 +183,10 @@ TEST(TelemetryPublisher, FullQueueDropsAndCountsWithoutBlocking) {
   EXPECT_LT(total_s, 2.0);
   EXPECT_LT(slowest_publish_s, 0.05);
 
-  for (int i = 0; i < 500 && publisher.sent() + publisher.dropped() <
-                                 static_cast<uint64_t>(kSamples);
-       ++i)
+  for (int i = 0;
+       i < 500 && publisher.sent() + publisher.dropped() < static_cast<uint64_t>(kSamples); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  EXPECT_EQ(publisher.sent() + publisher.dropped(),
-            static_cast<uint64_t>(kSamples));
+  EXPECT_EQ(publisher.sent() + publisher.dropped(), static_cast<uint64_t>(kSamples));
   EXPECT_EQ(publisher.sent(), static_cast<uint64_t>(accepted));
   EXPECT_EQ(publisher.dropped(), static_cast<uint64_t>(kSamples - accepted));
 }
@@ -223,8 +208,8 @@ TEST(TelemetryPublisher, DropsShowAsSequenceGapsAndInTheDroppedField) {
     // Bursts of 20 into a queue of 4, with a pause for the thread to drain.
     for (int burst = 0; burst < 5; ++burst) {
       for (int i = 0; i < 20; ++i)
-        accepted += publisher.publish(burst * 20 + i, step.controller,
-                                      step.input, step.output, 0.0);
+        accepted +=
+            publisher.publish(burst * 20 + i, step.controller, step.input, step.output, 0.0);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }  // the destructor drains the queue

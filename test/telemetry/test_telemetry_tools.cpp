@@ -56,8 +56,7 @@ void make_work_dir(const std::string& name, std::string* dir) {
 }
 
 std::vector<uint8_t> encode(const nasmc_telemetry_t& m) {
-  std::vector<uint8_t> wire(
-      static_cast<std::size_t>(nasmc_telemetry_t_encoded_size(&m)));
+  std::vector<uint8_t> wire(static_cast<std::size_t>(nasmc_telemetry_t_encoded_size(&m)));
   nasmc_telemetry_t_encode(wire.data(), 0, static_cast<int>(wire.size()), &m);
   return wire;
 }
@@ -80,8 +79,8 @@ TEST(TelemetryJava, JarClassesDecodeACapturedMessageWithTheSameFingerprint) {
   nasmc_test::StepSnapshot s{};
   for (int k = 0; k < 60; ++k) s = loop.step();
   nasmc_telemetry_t m{};
-  nasmc::fill_telemetry_message(1700000000123456, 59, s.controller, s.input,
-                                s.output, 0.000321, 7, &m);
+  nasmc::fill_telemetry_message(1700000000123456, 59, s.controller, s.input, s.output, 0.000321, 7,
+                                &m);
   const std::vector<uint8_t> wire = encode(m);
   {
     std::ofstream out(dir + "/captured.bin", std::ios::binary);
@@ -94,8 +93,7 @@ TEST(TelemetryJava, JarClassesDecodeACapturedMessageWithTheSameFingerprint) {
                 dir + "/javac.log"),
             0)
       << read_file(dir + "/javac.log");
-  ASSERT_EQ(run("java -cp " + classpath + " DecodeTelemetry " + dir +
-                    "/captured.bin",
+  ASSERT_EQ(run("java -cp " + classpath + " DecodeTelemetry " + dir + "/captured.bin",
                 dir + "/decoded.txt"),
             0)
       << read_file(dir + "/decoded.txt");
@@ -104,8 +102,7 @@ TEST(TelemetryJava, JarClassesDecodeACapturedMessageWithTheSameFingerprint) {
   // The fingerprint leads the encoded message, big-endian.
   uint64_t wire_fingerprint = 0;
   for (int i = 0; i < 8; ++i) wire_fingerprint = (wire_fingerprint << 8) | wire[i];
-  EXPECT_EQ(std::strtoull(fields["fingerprint"].c_str(), nullptr, 16),
-            wire_fingerprint);
+  EXPECT_EQ(std::strtoull(fields["fingerprint"].c_str(), nullptr, 16), wire_fingerprint);
 
   EXPECT_EQ(fields["utime"], "1700000000123456");
   EXPECT_EQ(fields["sequence"], "59");
@@ -152,8 +149,7 @@ class BackgroundTelemetry {
       nasmc_test::ClosedLoop loop;
       for (int64_t k = 0; !stop_.load(); ++k) {
         const auto s = loop.step();
-        publisher_->publish(nasmc::wall_clock_utime(), s.controller,
-                            s.input, s.output, 0.0);
+        publisher_->publish(nasmc::wall_clock_utime(), s.controller, s.input, s.output, 0.0);
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
     });
@@ -180,8 +176,8 @@ TEST(TelemetryJava, LcmSpyStartsWithTheJarUnderXvfbWithoutErrors) {
   const std::string script = dir + "/spy.sh";
   {
     std::ofstream out(script);
-    out << "NASMC_LCMTYPES_JAR='" << kJar << "' '" << kSource
-        << "/scripts/nasmc-spy' --lcm-url='" << url << "' &\n"
+    out << "NASMC_LCMTYPES_JAR='" << kJar << "' '" << kSource << "/scripts/nasmc-spy' --lcm-url='"
+        << url << "' &\n"
         << "pid=$!\n"
         << "sleep 6\n"
         << "import -window root '" << dir << "/spy.png' || true\n"
@@ -189,8 +185,7 @@ TEST(TelemetryJava, LcmSpyStartsWithTheJarUnderXvfbWithoutErrors) {
         << "wait $pid 2>/dev/null\n"
         << "exit 0\n";
   }
-  const int status = run("timeout 60 xvfb-run -a -s '-screen 0 1280x800x24' sh '" +
-                             script + "'",
+  const int status = run("timeout 60 xvfb-run -a -s '-screen 0 1280x800x24' sh '" + script + "'",
                          dir + "/spy.log");
   const std::string log = read_file(dir + "/spy.log");
   EXPECT_EQ(status, 0) << log;
@@ -248,15 +243,12 @@ TEST(TelemetryPlot, PlotToolTurnsALoggerLogIntoPngsAndReadsBackTheData) {
   // lcm-logger in the background, as telemetry.launch runs it.
   pid_t logger = 0;
   {
-    std::vector<std::string> args = {"lcm-logger", "-q", "-f",
-                                      "--lcm-url=" + url,
-                                      "--channel=" + channel, log};
+    std::vector<std::string> args = {"lcm-logger",           "-q", "-f", "--lcm-url=" + url,
+                                     "--channel=" + channel, log};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(&a[0]);
     argv.push_back(nullptr);
-    ASSERT_EQ(posix_spawnp(&logger, "lcm-logger", nullptr, nullptr,
-                           argv.data(), environ),
-              0);
+    ASSERT_EQ(posix_spawnp(&logger, "lcm-logger", nullptr, nullptr, argv.data(), environ), 0);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
@@ -279,11 +271,9 @@ TEST(TelemetryPlot, PlotToolTurnsALoggerLogIntoPngsAndReadsBackTheData) {
       const auto s = loop.step();
       const int64_t utime = 1700000000000000 + k * 100000;
       nasmc_telemetry_t m{};
-      nasmc::fill_telemetry_message(utime, k, s.controller, s.input, s.output,
-                                    1e-5, 0, &m);
+      nasmc::fill_telemetry_message(utime, k, s.controller, s.input, s.output, 1e-5, 0, &m);
       logged.push_back({type, m});
-      ASSERT_TRUE(publisher.publish(utime, s.controller, s.input, s.output,
-                                    1e-5));
+      ASSERT_TRUE(publisher.publish(utime, s.controller, s.input, s.output, 1e-5));
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
   }
@@ -294,16 +284,15 @@ TEST(TelemetryPlot, PlotToolTurnsALoggerLogIntoPngsAndReadsBackTheData) {
   ASSERT_GT(file_size(log), 0);
 
   const std::string out = dir + "/png";
-  ASSERT_EQ(run("/usr/bin/python3 '" + kSource + "/scripts/nasmc-plot' --out '" +
-                    out + "' --dump '" + dir + "/dump.tsv' '" + log + "'",
+  ASSERT_EQ(run("/usr/bin/python3 '" + kSource + "/scripts/nasmc-plot' --out '" + out +
+                    "' --dump '" + dir + "/dump.tsv' '" + log + "'",
                 dir + "/plot.log"),
             0)
       << read_file(dir + "/plot.log");
   const std::string printed = read_file(dir + "/plot.log");
   for (const char* png :
-       {"fig3_speeds_nasmc.png", "fig3_speeds_smc.png", "fig4_path.png",
-        "fig5_error_norm.png", "sliding_surfaces.png", "weights_nasmc.png",
-        "weights_smc.png"}) {
+       {"fig3_speeds_nasmc.png", "fig3_speeds_smc.png", "fig4_path.png", "fig5_error_norm.png",
+        "sliding_surfaces.png", "weights_nasmc.png", "weights_smc.png"}) {
     const std::string path = out + "/" + png;
     EXPECT_GT(file_size(path), 10000) << path << "\n" << printed;
     EXPECT_NE(printed.find(path), std::string::npos) << "path not printed: " << path;
@@ -315,8 +304,7 @@ TEST(TelemetryPlot, PlotToolTurnsALoggerLogIntoPngsAndReadsBackTheData) {
     ASSERT_TRUE(table.has(column)) << column;
   for (std::size_t r = 0; r < logged.size(); ++r) {
     const nasmc_telemetry_t& m = logged[r].message;
-    EXPECT_EQ(table.text(r, "run"),
-              logged[r].mode == NASMC_NASMC ? "nasmc" : "smc");
+    EXPECT_EQ(table.text(r, "run"), logged[r].mode == NASMC_NASMC ? "nasmc" : "smc");
     EXPECT_EQ(table.text(r, "channel"), channel);
     EXPECT_EQ(table.number(r, "sequence"), m.sequence);
     EXPECT_EQ(table.number(r, "utime"), m.utime);
@@ -329,8 +317,7 @@ TEST(TelemetryPlot, PlotToolTurnsALoggerLogIntoPngsAndReadsBackTheData) {
       EXPECT_EQ(table.number(r, "pose_error" + n), m.pose_error[i]) << r;
       EXPECT_EQ(table.number(r, "point" + n), m.point[i]) << r;
       for (int j = 0; j < NASMC_NEURONS; ++j)
-        EXPECT_EQ(table.number(r, "Wf" + n + "_" + std::to_string(j)),
-                  m.Wf[i][j]) << r;
+        EXPECT_EQ(table.number(r, "Wf" + n + "_" + std::to_string(j)), m.Wf[i][j]) << r;
     }
   }
 }
@@ -342,9 +329,8 @@ TEST(TelemetryPlot, LiveModeReadsARunningPublisherFromTheNetwork) {
   const std::string channel = nasmc_test::unique_channel("LIVE");
   BackgroundTelemetry telemetry(url, channel);
   ASSERT_EQ(run("env -u DISPLAY /usr/bin/python3 '" + kSource +
-                    "/scripts/nasmc-plot' --live --duration 3 --lcm-url '" +
-                    url + "' --channel '" + channel + "' --out '" + dir +
-                    "/png' --dump '" + dir + "/dump.tsv'",
+                    "/scripts/nasmc-plot' --live --duration 3 --lcm-url '" + url + "' --channel '" +
+                    channel + "' --out '" + dir + "/png' --dump '" + dir + "/dump.tsv'",
                 dir + "/live.log"),
             0)
       << read_file(dir + "/live.log");
@@ -352,8 +338,7 @@ TEST(TelemetryPlot, LiveModeReadsARunningPublisherFromTheNetwork) {
   // About 20 Hz for 3 s.
   ASSERT_GE(table.rows(), 30u) << read_file(dir + "/live.log");
   for (std::size_t r = 1; r < table.rows(); ++r)
-    EXPECT_EQ(table.number(r, "sequence"), table.number(r - 1, "sequence") + 1)
-        << "row " << r;
+    EXPECT_EQ(table.number(r, "sequence"), table.number(r - 1, "sequence") + 1) << "row " << r;
   EXPECT_GT(file_size(dir + "/png/fig5_error_norm.png"), 10000);
 }
 
@@ -370,20 +355,20 @@ TEST(TelemetryPlot, PlotToolReadsTheSimulatorCsv) {
   std::string dir;
   ASSERT_NO_FATAL_FAILURE(make_work_dir("csv", &dir));
   const std::string csv = dir + "/sim.csv";
-  ASSERT_EQ(run(std::string("'") + NASMC_SIM_EXECUTABLE + "' --scenario '" +
-                    kSource + "/config/scenarios/pentagon_nominal.yaml' "
-                    "--controller all --csv '" + csv + "'",
+  ASSERT_EQ(run(std::string("'") + NASMC_SIM_EXECUTABLE + "' --scenario '" + kSource +
+                    "/config/scenarios/pentagon_nominal.yaml' "
+                    "--controller all --csv '" +
+                    csv + "'",
                 dir + "/sim.log"),
             0)
       << read_file(dir + "/sim.log");
-  ASSERT_EQ(run("/usr/bin/python3 '" + kSource + "/scripts/nasmc-plot' --out '" +
-                    dir + "/png' --dump '" + dir + "/dump.tsv' '" + csv + "'",
+  ASSERT_EQ(run("/usr/bin/python3 '" + kSource + "/scripts/nasmc-plot' --out '" + dir +
+                    "/png' --dump '" + dir + "/dump.tsv' '" + csv + "'",
                 dir + "/plot.log"),
             0)
       << read_file(dir + "/plot.log");
-  for (const char* png : {"fig3_speeds_nasmc.png", "fig3_speeds_pid.png",
-                          "fig4_path.png", "fig5_error_norm.png",
-                          "sliding_surfaces.png"})
+  for (const char* png : {"fig3_speeds_nasmc.png", "fig3_speeds_pid.png", "fig4_path.png",
+                          "fig5_error_norm.png", "sliding_surfaces.png"})
     EXPECT_GT(file_size(dir + "/png/" + png), 10000) << png;
 
   std::istringstream lines(read_file(csv));
@@ -407,10 +392,8 @@ TEST(TelemetryPlot, PlotToolReadsTheSimulatorCsv) {
     ASSERT_LT(r, table.rows());
     EXPECT_EQ(table.text(r, "run"), cells[c_controller]) << r;
     EXPECT_EQ(table.number(r, "S0"), std::strtod(cells[c_s_lin].c_str(), nullptr)) << r;
-    EXPECT_EQ(table.number(r, "point1"),
-              std::strtod(cells[c_point_y].c_str(), nullptr)) << r;
-    EXPECT_EQ(table.number(r, "position_error"),
-              std::strtod(cells[c_error].c_str(), nullptr)) << r;
+    EXPECT_EQ(table.number(r, "point1"), std::strtod(cells[c_point_y].c_str(), nullptr)) << r;
+    EXPECT_EQ(table.number(r, "position_error"), std::strtod(cells[c_error].c_str(), nullptr)) << r;
   }
   EXPECT_EQ(r, table.rows());
   EXPECT_GT(r, 1000u);
