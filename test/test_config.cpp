@@ -137,6 +137,8 @@ TEST(Scenario, UnknownKeysAndBadValuesAreNamed) {
             std::string::npos);
   EXPECT_NE(err_of_text("plant: {theta: [1, 2, 3]}").find("plant.theta"), std::string::npos);
   EXPECT_NE(err_of_text("plant: {delay_steps: 2.5}").find("plant.delay_steps"), std::string::npos);
+  EXPECT_NE(err_of_text("plant: {pose_update: sideways}").find("plant.pose_update"),
+            std::string::npos);
   EXPECT_NE(err_of_text("duration: .nan").find("duration"), std::string::npos);
   EXPECT_NE(err_of_text("plant: {load_changes: [{time: 5}]}").find("load_changes"),
             std::string::npos);
@@ -160,6 +162,7 @@ plant:
   max_speed: [0.5, 1.0]
   max_accel: [0.5, 2.0]
   delay_steps: 2
+  pose_update: new_speed
   slip_std: 0.001
   speed_noise_std: 0.002
   speed_bias: [0.01, -0.01]
@@ -177,6 +180,7 @@ metrics: {settle_time: 5}
   EXPECT_EQ(sc.plant.a, 0.15);
   EXPECT_EQ(sc.plant.max_accel[1], 2.0);
   EXPECT_EQ(sc.plant.delay_steps, 2);
+  EXPECT_EQ(sc.plant.pose_from_new_speed, 1);
   EXPECT_EQ(sc.plant.speed_noise_std[1], 0.002);
   EXPECT_EQ(sc.plant.speed_bias[1], -0.01);
   EXPECT_EQ(sc.plant.odometry_noise_std[0], 0.003);

@@ -109,6 +109,40 @@ TEST(Plant, FollowsEquationsTwoAndOneWithoutDisturbance) {
   }
 }
 
+TEST(Plant, PoseFromNewSpeedMovesWithTheSpeedOfTheSameSample) {
+  nasmc_plant_settings s;
+  nasmc_plant_settings_default(&s);
+  s.initial_pose[2] = 0.3;
+  s.max_accel[0] = s.max_accel[1] = 100.0;
+  s.pose_from_new_speed = 1;
+  nasmc_plant p = make_plant(s);
+  const Eigen::VectorXd kappa = nasmc_ref::kappa_from_theta(to_vec(s.theta.theta, 6), kT0);
+  Eigen::VectorXd point = nasmc_ref::base_to_point(to_vec(s.initial_pose, 3), kA);
+  Eigen::VectorXd speed = Eigen::VectorXd::Zero(2);
+  for (int k = 0; k < 50; ++k) {
+    const double cmd[2] = {0.3 + 0.1 * std::sin(0.2 * k), 0.6 * std::cos(0.1 * k)};
+    nasmc_plant_step(&p, cmd);
+    // (2) first, then (1) with the new speeds: the odometry's pose and speed
+    // describe the same sample.
+    speed = nasmc_ref::dynamics_step(kappa, speed, to_vec(cmd, 2), Eigen::VectorXd());
+    point = nasmc_ref::kinematics_step(point, speed, kA, kT0, Eigen::VectorXd());
+    for (int i = 0; i < 3; ++i) ASSERT_NEAR(p.point[i], point(i), 1e-10) << k;
+    for (int i = 0; i < 2; ++i) ASSERT_NEAR(p.speed[i], speed(i), 1e-10) << k;
+  }
+  // The paper's order from the same start: after one step from rest the
+  // point has not moved yet; with the new speed it has.
+  s.pose_from_new_speed = 0;
+  nasmc_plant paper = make_plant(s);
+  s.pose_from_new_speed = 1;
+  nasmc_plant now = make_plant(s);
+  const double go[2] = {0.3, 0.0};
+  nasmc_plant_step(&paper, go);
+  nasmc_plant_step(&now, go);
+  const Eigen::VectorXd start = nasmc_ref::base_to_point(to_vec(s.initial_pose, 3), kA);
+  EXPECT_NEAR(paper.point[0], start(0), 1e-12);
+  EXPECT_GT(std::hypot(now.point[0] - start(0), now.point[1] - start(1)), 1e-3);
+}
+
 TEST(Plant, CommandIsDelayedByDelaySteps) {
   constexpr int kDelay = 3;
   nasmc_plant_settings s;

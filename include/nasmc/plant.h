@@ -34,13 +34,17 @@ typedef struct {
 } nasmc_load_change;
 
 typedef struct {
-    nasmc_theta theta;            /* the true robot */
-    double t0;                    /* [s] */
-    double a;                     /* [m] */
-    double initial_pose[3];       /* base [x, y, psi] */
-    double max_speed[2];          /* firmware clamp [m/s, rad/s], > 0 */
-    double max_accel[2];          /* firmware rate clamp, > 0 */
-    int delay_steps;              /* 0 .. NASMC_PLANT_MAX_DELAY */
+    nasmc_theta theta;      /* the true robot */
+    double t0;              /* [s] */
+    double a;               /* [m] */
+    double initial_pose[3]; /* base [x, y, psi] */
+    double max_speed[2];    /* firmware clamp [m/s, rad/s], > 0 */
+    double max_accel[2];    /* firmware rate clamp, > 0 */
+    int delay_steps;        /* 0 .. NASMC_PLANT_MAX_DELAY */
+    /* 0: eq. (1) as the paper writes it, r(k+1) from x(k); 1: from x(k+1),
+     * the speed over the same sample, as a Pioneer's encoder odometry and
+     * Stage (AMRISim) give pose and speed */
+    int pose_from_new_speed;
     double slip_std;              /* delta_r std per axis per sample [m] */
     double speed_noise_std[2];    /* delta_x std per sample [m/s, rad/s] */
     double speed_bias[2];         /* constant delta_x [m/s, rad/s] */

@@ -324,6 +324,7 @@ std::string scenario_to_yaml(const Scenario& sc, const std::string& description)
     << "  max_speed: " << exact_list(p.max_speed, 2) << "\n"
     << "  max_accel: " << exact_list(p.max_accel, 2) << "\n"
     << "  delay_steps: " << p.delay_steps << "\n"
+    << "  pose_update: " << (p.pose_from_new_speed ? "new_speed" : "previous_speed") << "\n"
     << "  slip_std: " << exact_number(p.slip_std) << "\n"
     << "  speed_noise_std: " << exact_list(p.speed_noise_std, 2) << "\n"
     << "  speed_bias: " << exact_list(p.speed_bias, 2) << "\n"
@@ -394,8 +395,8 @@ void parse_load_changes(const YAML::Node& lcs, const std::string& where, nasmc_p
 void parse_plant(const YAML::Node& pl, const std::string& where, nasmc_plant_settings& p) {
   const std::string sec = "plant";
   check_keys(pl,
-             {"theta", "robot", "a", "max_speed", "max_accel", "delay_steps", "slip_std",
-              "speed_noise_std", "speed_bias", "odometry_noise_std", "load_changes"},
+             {"theta", "robot", "a", "max_speed", "max_accel", "delay_steps", "pose_update",
+              "slip_std", "speed_noise_std", "speed_bias", "odometry_noise_std", "load_changes"},
              sec, where);
   if (pl["robot"]) {
     const std::string name = yaml_word(pl["robot"], "plant.robot", where);
@@ -412,6 +413,12 @@ void parse_plant(const YAML::Node& pl, const std::string& where, nasmc_plant_set
     require(d >= 0 && d <= NASMC_PLANT_MAX_DELAY && d == std::floor(d), where, "plant.delay_steps",
             "must be a whole number in [0, 32]");
     p.delay_steps = static_cast<int>(d);
+  }
+  if (pl["pose_update"]) {
+    const std::string mode = yaml_word(pl["pose_update"], "plant.pose_update", where);
+    require(mode == "previous_speed" || mode == "new_speed", where, "plant.pose_update",
+            "must be previous_speed or new_speed (got '" + mode + "')");
+    p.pose_from_new_speed = mode == "new_speed";
   }
   if (pl["slip_std"]) p.slip_std = number(pl["slip_std"], "plant.slip_std", where);
   if (pl["speed_noise_std"])

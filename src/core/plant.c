@@ -154,7 +154,8 @@ void nasmc_plant_step(nasmc_plant *p, const double command[2])
         dr[i] = s->slip_std > 0.0 ? s->slip_std * nasmc_rng_normal(&p->rng) : 0.0;
     }
     nasmc_dynamics_step(&p->kappa_now, p->speed, p->applied, dx, speed_next);
-    nasmc_kinematics_step(p->point, p->speed, s->a, s->t0, dr, point_next);
+    nasmc_kinematics_step(p->point, s->pose_from_new_speed ? speed_next : p->speed, s->a, s->t0, dr,
+                          point_next);
     memcpy(p->point, point_next, sizeof(point_next));
     p->speed[0] = speed_next[0];
     p->speed[1] = speed_next[1];
