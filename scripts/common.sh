@@ -8,6 +8,20 @@ NASMC_JOBS="${NASMC_JOBS:-$(nproc)}"
 NASMC_PIONEER_DIR="${NASMC_PIONEER_DIR:-$NASMC_ROOT/.pioneer}"
 NASMC_PIONEER_WS="${NASMC_PIONEER_WS:-$NASMC_ROOT/.ws-pioneer}"
 
+# Sources RosAria's workspace (scripts/install-pioneer-stack), when it is
+# there, into the current shell: a build, or a run of the tests, then has
+# rosaria among its packages.
+nasmc_source_underlay() {
+  [ -f "$NASMC_PIONEER_WS/devel/setup.bash" ] || return 0
+  local nounset=0
+  [[ $- == *u* ]] && nounset=1
+  set +u
+  # shellcheck disable=SC1091
+  source "$NASMC_PIONEER_WS/devel/setup.bash"
+  [ "$nounset" = 1 ] && set -u
+  return 0
+}
+
 # Builds the package (and, with "tests", every test target) in $NASMC_WS.
 # Extra arguments after "tests" go to CMake.
 nasmc_build() {
@@ -15,23 +29,17 @@ nasmc_build() {
   shift || true
   mkdir -p "$NASMC_WS/src"
   ln -sfn "$NASMC_ROOT" "$NASMC_WS/src/nasmc"
-  local force=() underlay=""
+  local force=()
   if [ -f "$NASMC_PIONEER_WS/devel/setup.bash" ]; then
     # Overlay RosAria's workspace so that rosaria is a package of this one's
     # environment; a workspace configured without it is configured again.
-    underlay="$NASMC_PIONEER_WS/devel/setup.bash"
     if [ -f "$NASMC_WS/devel/_setup_util.py" ] &&
        ! grep -qF "$NASMC_PIONEER_WS/devel" "$NASMC_WS/devel/_setup_util.py"; then
       force=(--force-cmake)
     fi
   fi
   (
-    if [ -n "$underlay" ]; then
-      set +u
-      # shellcheck disable=SC1090
-      source "$underlay"
-      set -u
-    fi
+    nasmc_source_underlay
     cd "$NASMC_WS"
     catkin_make "${force[@]}" -j"$NASMC_JOBS" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
       -DCMAKE_BUILD_TYPE=Release "$@" >"$NASMC_WS/build.log" 2>&1 || {
