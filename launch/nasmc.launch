@@ -36,8 +36,8 @@
   <!-- odometry: step on each odometry message (a real driver's packets are
        the robot's clock); timer: on a T0 timer, whose phase against the
        packets drifts: when it crosses them, every step uses a sample one
-       packet old (through RosAria on AMRISim: 2.9 mm RMS on a circle
-       instead of 1.2 mm, bench/results/amrisim.md). -->
+       packet old (through RosAria on AMRISim: 2.9-3.0 mm RMS on a
+       circle instead of 1.2-1.3 mm, bench/amrisim). -->
   <arg name="trigger" default="odometry"/>
   <!-- [s] wall period of the timing report; 0: only at shutdown. -->
   <arg name="report_period" default="0"/>

@@ -38,6 +38,9 @@
   <!-- [m/s^2, rad/s^2] as a YAML list; "" = the scenario's plant.max_accel. -->
   <arg name="firmware_max_accel" default=""/>
   <arg name="firmware_max_decel" default=""/>
+  <!-- [m/s, rad/s] steps the simulated firmware rounds commands to, as a YAML
+       list; "" = ARIA's whole mm/s and deg/s, "[0, 0]" = none (the C plant's). -->
+  <arg name="firmware_command_quantum" default=""/>
   <arg name="read_driver_limits" default="true"/>
   <!-- false: the launch leaves nasmc_node out (a test or a bench starts its own). -->
   <arg name="controller" default="true"/>
@@ -59,6 +62,8 @@
                 subst_value="true">$(arg firmware_max_accel)</rosparam>
       <rosparam if="$(eval firmware_max_decel != '')" param="max_decel"
                 subst_value="true">$(arg firmware_max_decel)</rosparam>
+      <rosparam if="$(eval firmware_command_quantum != '')" param="command_quantum"
+                subst_value="true">$(arg firmware_command_quantum)</rosparam>
     </node>
 
     <node pkg="robot_state_publisher" type="robot_state_publisher"

@@ -5,7 +5,6 @@ that it can kill and restart them. Built by scripts/install-pioneer-stack.
 
 Each test file uses its own AMRISim port (and rostest gives it its own ROS
 master port), so the tests run one after another without leftovers."""
-import math
 import os
 import signal
 import socket
@@ -62,11 +61,6 @@ def start_rosaria(port, name='RosAria'):
 
 def speed_of(odometry_msg):
     return odometry_msg.twist.twist.linear.x, odometry_msg.twist.twist.angular.z
-
-
-def yaw_of(odometry_msg):
-    q = odometry_msg.pose.pose.orientation
-    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
 
 
 def share_within(states, t_from, t_to, bound=0.02):

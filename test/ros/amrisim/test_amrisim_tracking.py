@@ -5,7 +5,6 @@ time; this test reads ~state and asserts the RMS position error between
 ~settle_time and ~end_time (trajectory time) and the share of that time
 within 20 mm, and that every command was finite and within the limits the
 node had in effect. It prints what it measured."""
-import math
 import os
 import sys
 import unittest

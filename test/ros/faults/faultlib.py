@@ -195,6 +195,12 @@ class Recorder(object):
             s.unregister()
 
 
+def yaw_of(odometry_msg):
+    """Heading [rad] of a nav_msgs/Odometry pose."""
+    q = odometry_msg.pose.pose.orientation
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
 def limits():
     speed = rospy.get_param('/nasmc_node/limits/max_speed', [0.75, 1.745])
     accel = rospy.get_param('/nasmc_node/limits/max_accel', [1.0, 5.0])

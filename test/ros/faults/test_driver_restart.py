@@ -83,9 +83,8 @@ class DriverRestart(unittest.TestCase):
 
     def test_driver_dies_and_comes_back(self):
         def same_pose(odom):
-            q = odom.pose.pose.orientation
-            yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
-            return [odom.pose.pose.position.x, odom.pose.pose.position.y, yaw]
+            return [odom.pose.pose.position.x, odom.pose.pose.position.y,
+                    faultlib.yaw_of(odom)]
         run = self.kill_and_restart(3.0, {'on_odometry_reset': 'stop'}, same_pose)
         max_speed, max_accel, t0 = faultlib.limits()
         timeout = rospy.get_param('/nasmc_node/odom_timeout')
