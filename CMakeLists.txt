@@ -118,6 +118,13 @@ if(NASMC_BUILD_NODE)
   include(${PROJECT_SOURCE_DIR}/cmake/node.cmake OPTIONAL)
 endif()
 
+# The Eigen transcription of the paper's equations (test/reference_eigen.cpp):
+# compiled once for test_core and the step-cost benchmark, the slowest file
+# of the package to compile.
+add_library(nasmc_reference_eigen STATIC EXCLUDE_FROM_ALL test/reference_eigen.cpp)
+target_include_directories(nasmc_reference_eigen PUBLIC test ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(nasmc_reference_eigen nasmc_core)
+
 option(NASMC_BUILD_BENCH "Build the benchmarks of bench/" ON)
 if(NASMC_BUILD_BENCH)
   include(${PROJECT_SOURCE_DIR}/cmake/bench.cmake)
@@ -145,10 +152,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_controller_stability.cpp
     test/test_rbf.cpp
     test/test_controller_api.cpp
-    test/test_plant_trajectory.cpp
-    test/reference_eigen.cpp)
-  target_include_directories(test_core PRIVATE test ${EIGEN3_INCLUDE_DIR})
-  target_link_libraries(test_core nasmc_core gtest_main)
+    test/test_plant_trajectory.cpp)
+  target_link_libraries(test_core nasmc_reference_eigen nasmc_core gtest_main)
 
   # The core's codes as the message and the telemetry type declare them.
   catkin_add_gtest(test_interface_codes test/test_interface_codes.cpp)

@@ -1,6 +1,5 @@
 # Benchmarks (bench/): not tests; run by bench/run, results in bench/results.
-add_executable(nasmc_bench_step_cost bench/step_cost.cpp test/reference_eigen.cpp)
-target_include_directories(nasmc_bench_step_cost PRIVATE test ${EIGEN3_INCLUDE_DIR})
-target_link_libraries(nasmc_bench_step_cost nasmc_simlib)
+add_executable(nasmc_bench_step_cost bench/step_cost.cpp)
+target_link_libraries(nasmc_bench_step_cost nasmc_reference_eigen nasmc_simlib)
 add_executable(nasmc_bench_fleet bench/fleet.cpp)
 target_link_libraries(nasmc_bench_fleet nasmc_config nasmc_core)

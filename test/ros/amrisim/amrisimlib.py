@@ -4,7 +4,9 @@ scripts/nasmc-amrisim, and RosAria, both as child processes of the test so
 that it can kill and restart them. Built by scripts/install-pioneer-stack.
 
 Each test file uses its own AMRISim port (and rostest gives it its own ROS
-master port), so the tests run one after another without leftovers."""
+master port), so the tests run one after another without leftovers; the
+driver test, which starts AMRISim itself, takes the first free port from its
+own."""
 import os
 import signal
 import socket
@@ -37,6 +39,22 @@ def port_open(port):
             return True
     except OSError:
         return False
+
+
+def free_port(first, tries=50):
+    """The first port from first on that nothing listens on and that can be
+    bound: another AMRISim on the machine (a second test run, a bench) then
+    does not fail this one."""
+    for port in range(first, first + tries):
+        if port_open(port):
+            continue
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+            try:
+                s.bind(('', port))
+            except OSError:
+                continue
+        return port
+    raise RuntimeError('no free port in %d-%d for AMRISim' % (first, first + tries - 1))
 
 
 def start_amrisim(port, model='p3dx'):

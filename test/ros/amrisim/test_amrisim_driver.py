@@ -46,7 +46,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import amrisimlib  # noqa: E402
 from amrisimlib import faultlib  # noqa: E402
 
-PORT = 8231           # AMRISim: this test's own
+FIRST_PORT = 8231     # AMRISim: this test's own, or the next free one
 LCM_URL = 'udpm://239.255.76.67:7731?ttl=0'
 CHANNEL = 'NASMC_TELEMETRY'
 FIRMWARE_ACCEL = (0.3, math.radians(100))  # AMRISim p3dx
@@ -74,8 +74,9 @@ class AmrisimDriver(unittest.TestCase):
              '--lcm-url=' + LCM_URL, '--dir=' + S.workdir, '--prefix=session'], 'logger')
         assert faultlib.wait_for(lambda: os.listdir(S.workdir), 10), S.logger.text()
         S.log_path = os.path.join(S.workdir, os.listdir(S.workdir)[0])
-        S.amrisim = amrisimlib.start_amrisim(PORT)
-        S.rosaria = amrisimlib.start_rosaria(PORT)
+        S.port = amrisimlib.free_port(FIRST_PORT)
+        S.amrisim = amrisimlib.start_amrisim(S.port)
+        S.rosaria = amrisimlib.start_rosaria(S.port)
         S.node = None
         S.motors = []
         rospy.Subscriber('/RosAria/motors_state', Bool,
@@ -162,7 +163,7 @@ class AmrisimDriver(unittest.TestCase):
         S.rosaria.stop(signal.SIGKILL)
         time.sleep(2.0)
         restarted = time.time()
-        S.rosaria = amrisimlib.start_rosaria(PORT)
+        S.rosaria = amrisimlib.start_rosaria(S.port)
         self.assertTrue(faultlib.wait_for(lambda: self.odometry_after(restarted), 30),
                         'no odometry from the restarted RosAria:\n' + S.rosaria.text()[-3000:])
         first = self.odometry_after(restarted)[0][1]
@@ -253,8 +254,8 @@ class AmrisimDriver(unittest.TestCase):
         S.rosaria = None
         self.assertEqual(0, S.amrisim.stop(signal.SIGINT, timeout=10.0), S.amrisim.text()[-2000:])
         S.amrisim = None
-        self.assertFalse(amrisimlib.port_open(PORT), 'AMRISim still listens on %d' % PORT)
-        left = subprocess.run(['pgrep', '-f', 'AMRISim.* -p %d ' % PORT],
+        self.assertFalse(amrisimlib.port_open(S.port), 'AMRISim still listens on %d' % S.port)
+        left = subprocess.run(['pgrep', '-f', 'AMRISim.* -p %d ' % S.port],
                               stdout=subprocess.PIPE).stdout.decode().split()
         self.assertEqual([], left, 'AMRISim processes left')
         self.assertFalse(os.path.exists(folder), 'temporary folder %s left' % folder)

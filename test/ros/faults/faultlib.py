@@ -97,9 +97,19 @@ def start_controller(name='nasmc_node', ns='/', remaps=None, params=None):
     return Process(args, name)
 
 
+def slowdown():
+    """NASMC_TEST_SLOWDOWN (default 1): how many times slower the simulated
+    robots of the rostests run than the tests ask, for nodes that are slower
+    themselves (scripts/sanitize sets it for the sanitized nodes)."""
+    return float(os.environ.get('NASMC_TEST_SLOWDOWN', '1'))
+
+
 def start_simulator(name='RosAria', params=None, ns='/'):
     prefix = ns.rstrip('/') + '/' + name
-    for key, value in (params or {}).items():
+    params = dict(params or {})
+    if 'real_time_factor' in params:
+        params['real_time_factor'] = params['real_time_factor'] / slowdown()
+    for key, value in params.items():
         rospy.set_param(prefix + '/' + key, value)
     args = [binary('pioneer_sim_node'), '__name:=' + name]
     if ns != '/':
