@@ -31,6 +31,11 @@
   <arg name="fast" default="false"/>
   <arg name="clock_master" default="$(arg fast)"/>
   <arg name="real_time_factor" default="1.0"/>
+  <!-- [wall s] clock master only: before each sample, wait this long at most
+       for the controller's command, so that a loaded machine slows the
+       simulation instead of delaying the commands; 0 = never (a robot
+       does not wait). -->
+  <arg name="wait_for_command" default="0"/>
   <arg name="output" default="screen"/>
   <!-- LCM telemetry and lcm-logger, as in nasmc.launch. -->
   <arg name="telemetry" default="false"/>
@@ -56,6 +61,7 @@
       <param name="scenario_file" value="$(arg scenario)"/>
       <param name="publish_clock" value="$(arg clock_master)"/>
       <param name="real_time_factor" value="$(arg real_time_factor)"/>
+      <param name="wait_for_command" value="$(arg wait_for_command)"/>
       <param name="odom_frame" value="$(arg frame_prefix)odom"/>
       <param name="base_frame" value="$(arg frame_prefix)base_link"/>
       <rosparam if="$(eval firmware_max_accel != '')" param="max_accel"

@@ -95,6 +95,9 @@ void PioneerSim::read_node_parameters() {
   pnh_.param("real_time_factor", real_time_factor_, 1.0);
   pnh_.param("clock_steps_per_sample", clock_steps_, 10);
   pnh_.param("wait_for_subscribers", wait_for_subscribers_, true);
+  pnh_.param("wait_for_command", wait_for_command_, 0.0);
+  if (!(std::isfinite(wait_for_command_) && wait_for_command_ >= 0))
+    throw std::invalid_argument("~wait_for_command must be a number of seconds >= 0");
   pnh_.param("stop_after", stop_after_, 0.0);
   pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
   pnh_.param<std::string>("base_frame", base_frame_, "base_link");
@@ -187,6 +190,7 @@ void PioneerSim::on_cmd_vel(const geometry_msgs::Twist::ConstPtr& msg) {
   last_command_[0] = msg->linear.x;
   last_command_[1] = msg->angular.z;
   last_command_time_ = now_seconds();
+  ++commands_received_;
 }
 
 bool PioneerSim::on_enable(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
@@ -325,19 +329,38 @@ void PioneerSim::run() {
     else next_wall = ros::WallTime::now();  // fell behind: slow down, never race
     ros::spinOnce();
   };
+  // Waits (~wait_for_command) for a command newer than the last odometry.
+  auto wait_for_answer = [&](long answered) {
+    if (wait_for_command_ <= 0) return;
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(wait_for_command_);
+    while (ros::ok() && commands_received_ == answered && ros::WallTime::now() < until) {
+      ros::WallDuration(0.0002).sleep();
+      ros::spinOnce();
+    }
+    if (commands_received_ == answered) {
+      ++commands_missed_;
+      ROS_WARN_THROTTLE(5.0, "pioneer_sim: no command within ~wait_for_command %.2f s of sample "
+                        "%.1f s (%ld samples so far)", wait_for_command_, sim_time_, commands_missed_);
+    }
+  };
   step_and_publish(ros::Time(sim_time_));
   ++samples;
+  // Counted before /clock reaches the sample: the controller answers after.
+  long answered = commands_received_;
   while (ros::ok() && (stop_after_ <= 0 || sim_time_ < stop_after_)) {
     const double sample_start = sim_time_;
     for (int i = 1; i < clock_steps_ && ros::ok(); ++i) advance_clock(sample_start + i * sub_step);
+    wait_for_answer(answered);
     // Exact sample time, so that rounding does not drift.
     sim_time_ = sample_start + t0;
     step_and_publish(ros::Time(sim_time_));
     ++samples;
+    answered = commands_received_;
     ros::WallDuration(0.5 * sub_step / real_time_factor_).sleep();
     advance_clock(sim_time_);
   }
-  ROS_INFO("pioneer_sim: stopped at sim time %.1f s after %ld samples", sim_time_, samples);
+  ROS_INFO("pioneer_sim: stopped at sim time %.1f s after %ld samples (%ld without a command "
+           "within ~wait_for_command)", sim_time_, samples, commands_missed_);
 }
 
 }  // namespace nasmc_node

@@ -18,6 +18,10 @@
 // runs ~real_time_factor times faster than real time, advancing the clock in
 // ~clock_steps_per_sample sub-steps per sample so that the other nodes'
 // timers and the command of each period arrive before the next sample.
+// ~wait_for_command (wall seconds, 0 = off) makes it wait, before each
+// sample, for a command that came after the previous one's odometry: on a
+// loaded machine the simulation then slows down instead of delaying the
+// commands, and a fast run gives the same figures as an idle one.
 #ifndef NASMC_NODE_PIONEER_SIM_HPP
 #define NASMC_NODE_PIONEER_SIM_HPP
 
@@ -87,6 +91,9 @@ class PioneerSim {
   double real_time_factor_ = 1.0;
   int clock_steps_ = 10;
   bool wait_for_subscribers_ = true;
+  double wait_for_command_ = 0;  // clock master: wall seconds, 0 = never wait
+  long commands_received_ = 0;   // finite cmd_vel messages so far
+  long commands_missed_ = 0;     // samples that ~wait_for_command gave up on
   double sim_time_ = 1.0;        // clock master: current /clock [s]
   double last_sample_time_ = 0;  // timer mode: due time of the last sample
   double stop_after_ = 0;        // clock master: stop at this sim time, 0 = never
