@@ -339,8 +339,10 @@ void PioneerSim::run() {
     }
     if (commands_received_ == answered) {
       ++commands_missed_;
-      ROS_WARN_THROTTLE(5.0, "pioneer_sim: no command within ~wait_for_command %.2f s of sample "
-                        "%.1f s (%ld samples so far)", wait_for_command_, sim_time_, commands_missed_);
+      ROS_WARN_THROTTLE(5.0,
+                        "pioneer_sim: no command within ~wait_for_command %.2f s of sample "
+                        "%.1f s (%ld samples so far)",
+                        wait_for_command_, sim_time_, commands_missed_);
     }
   };
   step_and_publish(ros::Time(sim_time_));
@@ -359,8 +361,10 @@ void PioneerSim::run() {
     ros::WallDuration(0.5 * sub_step / real_time_factor_).sleep();
     advance_clock(sim_time_);
   }
-  ROS_INFO("pioneer_sim: stopped at sim time %.1f s after %ld samples (%ld without a command "
-           "within ~wait_for_command)", sim_time_, samples, commands_missed_);
+  ROS_INFO(
+      "pioneer_sim: stopped at sim time %.1f s after %ld samples (%ld without a command "
+      "within ~wait_for_command)",
+      sim_time_, samples, commands_missed_);
 }
 
 }  // namespace nasmc_node
