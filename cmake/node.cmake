@@ -95,6 +95,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/driver_limits.test DEPENDENCIES nasmc_node
     pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
   add_rostest(test/ros/sim_firmware_limits.test DEPENDENCIES pioneer_sim_node)
+  add_rostest(test/ros/sim_wait_for_command.test DEPENDENCIES pioneer_sim_node)
   add_rostest(test/ros/p2os_limits.test DEPENDENCIES nasmc_node
     ${PROJECT_NAME}_generate_messages_py)
 
