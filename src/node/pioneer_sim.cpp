@@ -98,6 +98,11 @@ void PioneerSim::read_node_parameters() {
   pnh_.param("wait_for_command", wait_for_command_, 0.0);
   if (!(std::isfinite(wait_for_command_) && wait_for_command_ >= 0))
     throw std::invalid_argument("~wait_for_command must be a number of seconds >= 0");
+  if (wait_for_command_ > 0 && !publish_clock_)
+    ROS_WARN(
+        "pioneer_sim: ~wait_for_command %.2f s ignored: only a clock master (~publish_clock) "
+        "can wait",
+        wait_for_command_);
   pnh_.param("stop_after", stop_after_, 0.0);
   pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
   pnh_.param<std::string>("base_frame", base_frame_, "base_link");
