@@ -21,7 +21,7 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs std_srvs
-  message_generation dynamic_reconfigure tf2_ros)
+  message_generation dynamic_reconfigure tf2_ros diagnostic_updater diagnostic_msgs)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
@@ -37,7 +37,8 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES nasmc_core nasmc_config
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs
-                 rosgraph_msgs std_srvs message_runtime dynamic_reconfigure tf2_ros)
+                 rosgraph_msgs std_srvs message_runtime dynamic_reconfigure tf2_ros
+                 diagnostic_updater diagnostic_msgs)
 
 # ---------------------------------------------------------------------------
 # C real-time core: C99, no ROS, no clock, no I/O, no allocation.

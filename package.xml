@@ -21,6 +21,8 @@
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <depend>lcm</depend>

@@ -16,7 +16,9 @@ add_library(nasmc_node_support
   src/node/sim_firmware.cpp
   src/node/gain_reconfigure.cpp
   src/node/drive_limits.cpp
-  src/node/reference_clock.cpp)
+  src/node/reference_clock.cpp
+  src/node/tracking_supervisor.cpp
+  src/node/node_diagnostics.cpp)
 target_include_directories(nasmc_node_support PUBLIC
   src/node include ${catkin_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   ${YAML_CPP_INCLUDE_DIR})
@@ -74,6 +76,8 @@ if(CATKIN_ENABLE_TESTING)
     test/ros/test_drive_limits.cpp
     test/ros/test_reference_clock.cpp
     test/ros/test_sim_firmware.cpp
+    test/ros/test_tracking_supervisor.cpp
+    test/ros/test_node_diagnostics.cpp
     test/ros/node_support_main.cpp)
   target_link_libraries(test_node_support nasmc_node_support)
   target_compile_definitions(test_node_support PRIVATE

@@ -9,6 +9,8 @@ uint8 MODE_IDLE = 0          # stopped (~stop, or not started): zero command
 uint8 MODE_RUNNING = 1       # control step taken, command sent
 uint8 MODE_ODOMETRY_FAULT = 2 # odometry stale/non-finite/backwards: zero command, adaptation frozen
 uint8 MODE_WAITING = 3       # no odometry received yet: zero command
+uint8 MODE_SUPERVISOR_STOP = 4 # stopped by the tracking supervisor until ~start: zero command,
+                             # adaptation frozen; supervisor_trip and stop_reason say why
 uint8 mode
 
 # odometry_fault: why the last period was not a control step (MODE_ODOMETRY_FAULT).
@@ -19,6 +21,14 @@ uint8 FAULT_NON_FINITE = 3   # newest message carried NaN or Inf
 uint8 FAULT_BACKWARDS = 4    # newest message stamped before the previous one
 uint8 FAULT_POSE_JUMP = 5    # stopped: the odometry jumped (driver restart?) until ~start
 uint8 odometry_fault
+
+# supervisor_trip: what the tracking supervisor last stopped the robot for
+# (cleared by ~start); stop_reason is its message, "" when none.
+uint8 SUPERVISOR_NONE = 0
+uint8 SUPERVISOR_POSITION_ERROR = 1   # beyond ~max_position_error for ~max_error_duration
+uint8 SUPERVISOR_MOVING = 2           # moving while commanded zero
+uint8 supervisor_trip
+string stop_reason
 
 string controller            # nasmc_controller_type_name of the dynamic controller
 uint64 step                  # control steps taken since start or ~reset

@@ -29,6 +29,12 @@ std::vector<std::string> node_parameter_names() {
                                     "on_odometry_reset",
                                     "odometry_jump_distance",
                                     "odometry_jump_angle",
+                                    "max_position_error",
+                                    "max_error_duration",
+                                    "max_idle_speed",
+                                    "stop_allowance",
+                                    "diagnostics",
+                                    "diagnostic_period",
                                     "report_period",
                                     "trajectory",
                                     "reference_path_duration",
@@ -84,6 +90,7 @@ void ControllerNode::init() {
   advertise_and_subscribe();
   setup_reconfigure();
   setup_telemetry();
+  setup_diagnostics();
   call_enable_motors();
   listen_to_driver();
   start_loop();
@@ -121,6 +128,38 @@ void ControllerNode::read_node_parameters() {
   pnh_.param("report_period", report_period_, 0.0);
   if (travelled_path_stride_ < 1 || travelled_path_max_ < 1)
     throw std::invalid_argument("~travelled_path_stride and ~travelled_path_max must be >= 1");
+  read_supervisor_parameters();
+}
+
+void ControllerNode::read_supervisor_parameters() {
+  SupervisorLimits l;
+  pnh_.param("max_position_error", l.max_position_error, l.max_position_error);
+  pnh_.param("max_error_duration", l.max_error_duration, l.max_error_duration);
+  pnh_.param("stop_allowance", l.stop_allowance, l.stop_allowance);
+  if (pnh_.hasParam("max_idle_speed")) {
+    std::vector<double> v;
+    if (!pnh_.getParam("max_idle_speed", v) || v.size() != 2)
+      throw std::invalid_argument("~max_idle_speed must be a list of 2 numbers [m/s, rad/s]");
+    l.max_idle_speed[0] = v[0];
+    l.max_idle_speed[1] = v[1];
+  }
+  std::string problem = validate_supervisor_limits(l);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  supervisor_.set_limits(l);
+
+  DiagnosticThresholds& t = diagnostic_thresholds_;
+  pnh_.param("diagnostics/rate_tolerance", t.rate_tolerance, t.rate_tolerance);
+  pnh_.param("diagnostics/rate_window", t.rate_window, t.rate_window);
+  pnh_.param("diagnostics/position_error_warn", t.position_error_warn, t.position_error_warn);
+  pnh_.param("diagnostics/saturation_window", t.saturation_window, t.saturation_window);
+  pnh_.param("diagnostics/saturation_warn", t.saturation_warn, t.saturation_warn);
+  pnh_.param("diagnostics/saturation_error", t.saturation_error, t.saturation_error);
+  pnh_.param("diagnostics/delay_warn", t.delay_warn, t.delay_warn);
+  pnh_.param("diagnostics/g_margin_warn", t.g_margin_warn, t.g_margin_warn);
+  pnh_.param("diagnostics/weight_bound_warn", t.weight_bound_warn, t.weight_bound_warn);
+  pnh_.param("diagnostics/covariance_warn", t.covariance_warn, t.covariance_warn);
+  problem = validate_diagnostic_thresholds(t);
+  if (!problem.empty()) throw std::invalid_argument(problem);
 }
 
 // The controller on the tighter of the own, URDF and driver limits.
@@ -218,6 +257,75 @@ void ControllerNode::setup_telemetry() {
   if (!telemetry_->ok()) ROS_WARN("telemetry disabled: %s", telemetry_->error().c_str());
   else ROS_INFO("  telemetry on LCM %s channel %s", options.url.c_str(), options.channel.c_str());
 #endif
+}
+
+void ControllerNode::setup_diagnostics() {
+  using diagnostic_updater::FrequencyStatusParam;
+  using diagnostic_updater::TimeStampStatusParam;
+  const DiagnosticThresholds& t = diagnostic_thresholds_;
+  const double t0 = controller_.settings.t0;
+  odometry_rate_[0] = odometry_rate_[1] = 1.0 / t0;
+  saturation_ = SaturationWindow(static_cast<std::size_t>(std::ceil(t.saturation_window / t0)));
+  diagnostics_.reset(new diagnostic_updater::Updater(nh_, pnh_));
+  std::string hardware = driver_namespace_.empty() ? nh_.resolveName("odom") : driver_namespace_;
+  diagnostics_->setHardwareID(nh_.resolveName(hardware));
+  odometry_rate_status_.reset(new diagnostic_updater::FrequencyStatus(
+      FrequencyStatusParam(&odometry_rate_[0], &odometry_rate_[1], t.rate_tolerance, t.rate_window),
+      "odometry rate"));
+  // Stamps up to 0.1 s in the future (clock skew) or ~odom_timeout old.
+  odometry_age_status_.reset(new diagnostic_updater::TimeStampStatus(
+      TimeStampStatusParam(-0.1, odom_timeout_), "odometry age"));
+  diagnostics_->add(*odometry_rate_status_);
+  diagnostics_->add(*odometry_age_status_);
+  diagnostics_->add("tracking", this, &ControllerNode::diagnose_tracking);
+  diagnostics_->add("command saturation", this, &ControllerNode::diagnose_saturation);
+  diagnostics_->add("limits", this, &ControllerNode::diagnose_limits);
+  diagnostics_->add("command delay", this, &ControllerNode::diagnose_delay);
+  diagnostics_->add("adaptation", this, &ControllerNode::diagnose_adaptation);
+  diagnostics_->add("telemetry", this, &ControllerNode::diagnose_telemetry);
+}
+
+void ControllerNode::diagnose_tracking(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  TrackingSnapshot s;
+  s.running = running_;
+  s.have_step = stepped_since_start_;
+  s.position_error = last_position_error_;
+  s.bound = supervisor_.position_bound();
+  s.supervisor_stopped = stopped_by_supervisor_;
+  s.jump_stopped = stopped_by_jump_;
+  s.stop_reason = supervisor_.reason();
+  tracking_status(s, diagnostic_thresholds_, &stat);
+}
+
+void ControllerNode::diagnose_saturation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  saturation_status(saturation_, diagnostic_thresholds_, &stat);
+}
+
+void ControllerNode::diagnose_limits(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  limits_status(describe_limits(limits_in_effect_), controller_.settings.max_accel,
+                last_output_.accel_limit, last_output_.status, &stat);
+}
+
+void ControllerNode::diagnose_delay(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  delay_status(last_output_.delay_steps, controller_.settings.delay_steps == NASMC_DELAY_AUTO,
+               diagnostic_thresholds_, &stat);
+}
+
+void ControllerNode::diagnose_adaptation(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  adaptation_status(controller_, diagnostic_thresholds_, &stat);
+}
+
+void ControllerNode::diagnose_telemetry(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+#ifdef NASMC_HAVE_TELEMETRY
+  if (telemetry_) {
+    const uint64_t dropped = telemetry_->dropped();
+    telemetry_status(true, dropped, telemetry_dropped_reported_,
+                     telemetry_->ok() ? "" : telemetry_->error(), &stat);
+    telemetry_dropped_reported_ = dropped;
+    return;
+  }
+#endif
+  telemetry_status(false, 0, 0, "", &stat);
 }
 
 // After the publishers: a latched message may arrive at the first spin.
@@ -552,6 +660,10 @@ void ControllerNode::on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
       have_odometry_ = true;
       latest_receipt_wall_ = wall_now();
       latest_used_ = false;
+      if (odometry_rate_status_) {
+        odometry_rate_status_->tick();
+        odometry_age_status_->tick(msg->header.stamp);
+      }
       if (!msg->header.frame_id.empty()) frame_id_ = msg->header.frame_id;
       break;
     }
@@ -639,6 +751,7 @@ void ControllerNode::on_timer(const ros::TimerEvent& event) {
       last_verdict_ == OdometryVerdict::kAccepted &&
       !odometry_is_stale(latest_.stamp, ros::Time::now().toSec(), odom_timeout_);
   if (!steps_elsewhere) control_period();
+  if (diagnostics_) diagnostics_->update();
 
   if (report_period_ > 0 && now_wall - last_report_wall_ >= report_period_) {
     log_timing_summary();
@@ -670,6 +783,7 @@ void ControllerNode::control_period() {
   last_step_stamp_ = latest_.stamp;
   report_step_output(out);
   last_output_ = out;
+  saturation_.add((out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED)) != 0);
 
 #ifdef NASMC_HAVE_TELEMETRY
   if (telemetry_)
@@ -683,6 +797,40 @@ void ControllerNode::control_period() {
   nasmc_base_to_control_point(latest_.pose, controller_.settings.a, point);
   publish_step_state(&state, in, out, command, rate, point);
   record_travelled(now, point);
+  supervise_step(now, state.position_error);
+}
+
+void ControllerNode::supervise_step(const ros::Time& now, double position_error) {
+  last_position_error_ = position_error;
+  stepped_since_start_ = true;
+  const SupervisorTrip trip = supervisor_.on_step(now.toSec(), position_error);
+  if (trip != SupervisorTrip::kNone) on_supervisor_trip(trip);
+}
+
+void ControllerNode::supervise_hold(const ros::Time& now, const nasmc::ControllerState& state) {
+  const bool fresh = have_odometry_ && last_verdict_ == OdometryVerdict::kAccepted &&
+                     !odometry_is_stale(latest_.stamp, now.toSec(), odom_timeout_);
+  const bool judged = fresh && (state.mode == nasmc::ControllerState::MODE_IDLE ||
+                                state.mode == nasmc::ControllerState::MODE_SUPERVISOR_STOP);
+  if (!judged) {
+    supervisor_.on_no_measurement();
+    return;
+  }
+  const SupervisorTrip trip =
+      supervisor_.on_zero_command(now.toSec(), latest_.speed, controller_.settings.max_accel);
+  if (trip != SupervisorTrip::kNone) on_supervisor_trip(trip);
+}
+
+// Zero command and no step (so no adaptation) until ~start.
+void ControllerNode::on_supervisor_trip(SupervisorTrip trip) {
+  const bool was_running = running_;
+  running_ = false;
+  stopped_by_supervisor_ = true;
+  publish_zero();
+  ROS_ERROR("tracking supervisor: %s; %s: call ~start to go on", supervisor_.reason().c_str(),
+            was_running ? "robot stopped" : "the robot stays commanded zero");
+  (void)trip;
+  if (diagnostics_) diagnostics_->force_update();
 }
 
 // What the node does this period (and why not a step), with what every
@@ -693,7 +841,11 @@ nasmc::ControllerState ControllerNode::period_state(const ros::Time& now) const 
   state.header.frame_id = frame_id_;
   state.controller = nasmc_controller_type_name(controller_.settings.type);
   state.odometry_fault = nasmc::ControllerState::FAULT_NONE;
-  if (!running_) {
+  state.supervisor_trip = static_cast<uint8_t>(supervisor_.tripped());
+  state.stop_reason = supervisor_.reason();
+  if (!running_ && stopped_by_supervisor_) {
+    state.mode = nasmc::ControllerState::MODE_SUPERVISOR_STOP;
+  } else if (!running_) {
     state.mode = nasmc::ControllerState::MODE_IDLE;
     if (stopped_by_jump_) state.odometry_fault = nasmc::ControllerState::FAULT_POSE_JUMP;
   } else if (!have_odometry_) {
@@ -729,6 +881,7 @@ nasmc::ControllerState ControllerNode::period_state(const ros::Time& now) const 
 void ControllerNode::hold(nasmc::ControllerState* state) {
   if (running_) resume_pending_ = true;
   publish_zero();
+  supervise_hold(state->header.stamp, *state);
   for (int i = 0; i < 2; ++i) state->accel_limit[i] = last_output_.accel_limit[i];
   state->delay_steps = last_output_.delay_steps;
   state->reference_rate = 0;
@@ -908,6 +1061,9 @@ bool ControllerNode::on_start(std_srvs::Trigger::Request&, std_srvs::Trigger::Re
     resume_pending_ = true;
   }
   stopped_by_jump_ = false;
+  if (stopped_by_supervisor_) supervisor_.rearm();
+  stopped_by_supervisor_ = false;
+  stepped_since_start_ = false;
   res.success = true;
   res.message = "running at trajectory time " + std::to_string(reference_clock_.time()) + " s";
   ROS_INFO("%s", res.message.c_str());

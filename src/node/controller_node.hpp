@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/Config.h>
 #include <dynamic_reconfigure/ConfigDescription.h>
 #include <dynamic_reconfigure/server.h>
@@ -24,11 +26,13 @@
 #include "nasmc/NasmcGainsConfig.h"
 #include "nasmc/controller.h"
 #include "nasmc/trajectory.h"
+#include "node_diagnostics.hpp"
 #include "odometry_input.hpp"
 #include "odometry_reset.hpp"
 #include "reference_clock.hpp"
 #include "ros_settings.hpp"
 #include "timing_stats.hpp"
+#include "tracking_supervisor.hpp"
 #include "urdf_geometry.hpp"
 #include "weights_file.hpp"
 
@@ -58,11 +62,21 @@ class ControllerNode {
   // limits in effect, the log, topics and services, dynamic_reconfigure,
   // telemetry, the driver's limits, the loop.
   void read_node_parameters();
+  void read_supervisor_parameters();
   void init_controller(nasmc_settings settings);
   void log_parameters(const ParamLog& log) const;
   void advertise_and_subscribe();
   void setup_reconfigure();
   void setup_telemetry();
+  // /diagnostics (REP 107): odometry rate and age, tracking, saturation,
+  // limits, delay, adaptation, telemetry.
+  void setup_diagnostics();
+  void diagnose_tracking(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnose_saturation(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnose_limits(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnose_delay(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnose_adaptation(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnose_telemetry(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void listen_to_driver();
   void start_loop();
   void read_geometry();
@@ -97,6 +111,10 @@ class ControllerNode {
   void control_period();
   nasmc::ControllerState period_state(const ros::Time& now) const;
   void hold(nasmc::ControllerState* state);
+  // The supervisor's verdict on a step, or on a period of zero command.
+  void supervise_step(const ros::Time& now, double position_error);
+  void supervise_hold(const ros::Time& now, const nasmc::ControllerState& state);
+  void on_supervisor_trip(SupervisorTrip trip);
   nasmc_input step_input() const;
   void send_command(const nasmc_output& out, double command[2]);
   double advance_reference_clock(const nasmc_output& out);
@@ -176,6 +194,22 @@ class ControllerNode {
   OnOdometryReset on_odometry_reset_ = OnOdometryReset::kStop;
   uint64_t odometry_resets_ = 0;
   bool stopped_by_jump_ = false;  // stopped by a jump until ~start
+
+  // Tracking supervisor (~max_position_error, ...): a trip stops the robot
+  // until ~start.
+  TrackingSupervisor supervisor_;
+  bool stopped_by_supervisor_ = false;
+  double last_position_error_ = 0;  // [m] of the last step
+  bool stepped_since_start_ = false;
+
+  // Diagnostics.
+  DiagnosticThresholds diagnostic_thresholds_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  double odometry_rate_[2] = {10, 10};  // [Hz] min, max: 1/T0
+  std::unique_ptr<diagnostic_updater::FrequencyStatus> odometry_rate_status_;
+  std::unique_ptr<diagnostic_updater::TimeStampStatus> odometry_age_status_;
+  SaturationWindow saturation_;
+  uint64_t telemetry_dropped_reported_ = 0;
 
   // Run state.
   bool running_ = false;

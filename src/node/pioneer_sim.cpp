@@ -141,6 +141,11 @@ void PioneerSim::advertise() {
                             ros::TransportHints().tcpNoDelay());
   enable_srv_ = pnh_.advertiseService("enable_motors", &PioneerSim::on_enable, this);
   disable_srv_ = pnh_.advertiseService("disable_motors", &PioneerSim::on_disable, this);
+  pose_jump_sub_ = pnh_.subscribe("fault/pose_jump", 5, &PioneerSim::on_pose_jump, this);
+  push_sub_ = pnh_.subscribe("fault/push", 5, &PioneerSim::on_push, this);
+  stuck_wheel_sub_ = pnh_.subscribe("fault/stuck_wheel", 5, &PioneerSim::on_stuck_wheel, this);
+  odometry_every_sub_ =
+      pnh_.subscribe("fault/odometry_every", 5, &PioneerSim::on_odometry_every, this);
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
 }
 
@@ -179,8 +184,56 @@ void PioneerSim::on_reconfigure(nasmc::PioneerSimConfig& config, uint32_t) {
 }
 
 void PioneerSim::plant_step(const double command[2]) {
-  apply_firmware_rates(firmware_, command, &plant_);
-  nasmc_plant_step(&plant_, command);
+  double motors[2] = {command[0], command[1]};
+  stuck_wheel_command(stuck_wheel_, track_width_, motors);
+  apply_firmware_rates(firmware_, motors, &plant_);
+  nasmc_plant_step(&plant_, motors);
+  const double t0 = plant_.settings.t0;
+  for (int i = 0; i < 3; ++i) plant_.point[i] += push_[i] * t0;
+}
+
+void PioneerSim::on_pose_jump(const geometry_msgs::Pose2D::ConstPtr& msg) {
+  if (!std::isfinite(msg->x) || !std::isfinite(msg->y) || !std::isfinite(msg->theta)) {
+    ROS_WARN("pioneer_sim: non-finite ~fault/pose_jump ignored");
+    return;
+  }
+  plant_.point[0] += msg->x;
+  plant_.point[1] += msg->y;
+  plant_.point[2] += msg->theta;
+  ROS_WARN("pioneer_sim: fault: robot moved by (%.3f m, %.3f m) and turned %.3f rad", msg->x,
+           msg->y, msg->theta);
+}
+
+void PioneerSim::on_push(const geometry_msgs::Twist::ConstPtr& msg) {
+  const double push[3] = {msg->linear.x, msg->linear.y, msg->angular.z};
+  for (double v : push)
+    if (!std::isfinite(v)) {
+      ROS_WARN("pioneer_sim: non-finite ~fault/push ignored");
+      return;
+    }
+  for (int i = 0; i < 3; ++i) push_[i] = push[i];
+  ROS_WARN("pioneer_sim: fault: pushed at (%.3f m/s, %.3f m/s, %.3f rad/s)", push[0], push[1],
+           push[2]);
+}
+
+void PioneerSim::on_stuck_wheel(const std_msgs::String::ConstPtr& msg) {
+  if (msg->data == "left") stuck_wheel_ = -1;
+  else if (msg->data == "right") stuck_wheel_ = 1;
+  else if (msg->data == "none" || msg->data.empty()) stuck_wheel_ = 0;
+  else {
+    ROS_WARN("pioneer_sim: ~fault/stuck_wheel '%s' ignored: left, right or none",
+             msg->data.c_str());
+    return;
+  }
+  ROS_WARN("pioneer_sim: fault: stuck wheel %s", stuck_wheel_ < 0   ? "left"
+                                                 : stuck_wheel_ > 0 ? "right"
+                                                                    : "none");
+}
+
+void PioneerSim::on_odometry_every(const std_msgs::UInt32::ConstPtr& msg) {
+  odometry_every_ = msg->data;
+  if (odometry_every_ == 0) ROS_WARN("pioneer_sim: fault: odometry stopped");
+  else ROS_WARN("pioneer_sim: fault: odometry every %u samples", odometry_every_);
 }
 
 double PioneerSim::now_seconds() const {
@@ -218,6 +271,8 @@ void PioneerSim::step_and_publish(const ros::Time& stamp) {
   plant_step(command);
   nasmc_odometry odom;
   nasmc_plant_measure(&plant_, &odom);
+  ++samples_;
+  const bool publish_odometry = odometry_every_ > 0 && samples_ % odometry_every_ == 0;
 
   nav_msgs::Odometry msg;
   msg.header.stamp = stamp;
@@ -229,7 +284,7 @@ void PioneerSim::step_and_publish(const ros::Time& stamp) {
   msg.pose.pose.orientation.w = std::cos(0.5 * odom.pose[2]);
   msg.twist.twist.linear.x = odom.speed[0];
   msg.twist.twist.angular.z = odom.speed[1];
-  pose_pub_.publish(msg);
+  if (publish_odometry) pose_pub_.publish(msg);
 
   if (publish_tf_) {
     geometry_msgs::TransformStamped tf;

@@ -22,6 +22,15 @@
 // sample, for a command that came after the previous one's odometry: on a
 // loaded machine the simulation then slows down instead of delaying the
 // commands, and a fast run gives the same figures as an idle one.
+//
+// Faults on request, for tests of what watches the robot: ~fault/pose_jump
+// (geometry_msgs/Pose2D: moves the robot by x, y [m] and turns it by theta
+// [rad] once, odometry included), ~fault/push (geometry_msgs/Twist: an
+// outside velocity linear.x, linear.y [m/s] in the odom frame and angular.z
+// [rad/s] added to the robot's motion until a zero one comes),
+// ~fault/stuck_wheel (std_msgs/String "left" | "right" | "none") and
+// ~fault/odometry_every (std_msgs/UInt32: publish odometry every N-th
+// sample; 0 = none, 1 = normal).
 #ifndef NASMC_NODE_PIONEER_SIM_HPP
 #define NASMC_NODE_PIONEER_SIM_HPP
 
@@ -29,8 +38,11 @@
 #include <string>
 
 #include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <std_msgs/UInt32.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <boost/thread/recursive_mutex.hpp>
@@ -59,6 +71,10 @@ class PioneerSim {
   // Topics and the motor services.
   void advertise();
   void on_cmd_vel(const geometry_msgs::Twist::ConstPtr& msg);
+  void on_pose_jump(const geometry_msgs::Pose2D::ConstPtr& msg);
+  void on_push(const geometry_msgs::Twist::ConstPtr& msg);
+  void on_stuck_wheel(const std_msgs::String::ConstPtr& msg);
+  void on_odometry_every(const std_msgs::UInt32::ConstPtr& msg);
   bool on_enable(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool on_disable(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   void on_timer(const ros::TimerEvent&);
@@ -71,6 +87,7 @@ class PioneerSim {
 
   ros::NodeHandle nh_, pnh_;
   ros::Subscriber cmd_sub_;
+  ros::Subscriber pose_jump_sub_, push_sub_, stuck_wheel_sub_, odometry_every_sub_;
   ros::Publisher pose_pub_, clock_pub_, joint_pub_;
   ros::ServiceServer enable_srv_, disable_srv_;
   ros::Timer timer_;
@@ -104,6 +121,12 @@ class PioneerSim {
   std::string left_joint_, right_joint_;
   double wheel_radius_ = 0.0825, track_width_ = 0.33;
   double wheel_angle_[2] = {0, 0};
+
+  // Faults on request.
+  double push_[3] = {0, 0, 0};  // [m/s, m/s, rad/s] in the odom frame
+  int stuck_wheel_ = 0;         // -1 left, +1 right, 0 none
+  unsigned odometry_every_ = 1;
+  unsigned long samples_ = 0;
 };
 
 }  // namespace nasmc_node

@@ -33,4 +33,13 @@ void apply_firmware_rates(const FirmwareLimits& limits, const double command[2],
         firmware_rate(p->applied[i], leaving[i], limits.accel[i], limits.decel[i]);
 }
 
+void stuck_wheel_command(int wheel, double track_width, double command[2]) {
+  if (wheel == 0) return;
+  const double half = 0.5 * track_width * command[1];
+  // The free wheel's speed: right = v + w b/2 with the left stuck, and so on.
+  const double free_wheel = wheel < 0 ? command[0] + half : command[0] - half;
+  command[0] = 0.5 * free_wheel;
+  command[1] = (wheel < 0 ? 1.0 : -1.0) * free_wheel / track_width;
+}
+
 }  // namespace nasmc_node

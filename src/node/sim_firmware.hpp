@@ -32,6 +32,12 @@ void quantize_command(const double quantum[2], double command[2]);
 // Sets p's per-channel rate for the coming nasmc_plant_step(p, command).
 void apply_firmware_rates(const FirmwareLimits& limits, const double command[2], nasmc_plant* p);
 
+// A stuck drive wheel (fault injection): the wheel's speed is held at zero,
+// so of the command (v, w) only the other wheel's share reaches the motors:
+// v = v_other / 2, w = +-v_other / track_width. wheel: -1 left, +1 right,
+// 0 none (command unchanged).
+void stuck_wheel_command(int wheel, double track_width, double command[2]);
+
 }  // namespace nasmc_node
 
 #endif

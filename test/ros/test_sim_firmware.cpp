@@ -85,3 +85,19 @@ TEST(SimFirmware, CommandsReachTheFirmwareInWholeMillimetresAndDegreesPerSecond)
   EXPECT_EQ(0.12345, kept[0]);
   EXPECT_EQ(-0.6789, kept[1]);
 }
+
+TEST(SimFirmware, AStuckWheelLeavesTheOtherWheelsShare) {
+  const double b = 0.4;
+  double left_stuck[2] = {0.3, 0.5};  // wheels: left 0.2, right 0.4 m/s
+  nasmc_node::stuck_wheel_command(-1, b, left_stuck);
+  EXPECT_NEAR(0.2, left_stuck[0], 1e-12);  // (0.4 + 0) / 2
+  EXPECT_NEAR(1.0, left_stuck[1], 1e-12);  // (0.4 - 0) / b
+  double right_stuck[2] = {0.3, 0.5};
+  nasmc_node::stuck_wheel_command(+1, b, right_stuck);
+  EXPECT_NEAR(0.1, right_stuck[0], 1e-12);   // (0 + 0.2) / 2
+  EXPECT_NEAR(-0.5, right_stuck[1], 1e-12);  // (0 - 0.2) / b
+  double free[2] = {0.3, 0.5};
+  nasmc_node::stuck_wheel_command(0, b, free);
+  EXPECT_EQ(0.3, free[0]);
+  EXPECT_EQ(0.5, free[1]);
+}
