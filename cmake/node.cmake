@@ -120,7 +120,7 @@ if(CATKIN_ENABLE_TESTING)
   # /clock, so each takes seconds.
   foreach(fault_test driver_restart clock_backwards odometry_half_rate
           odometry_double_rate lcm_bad_port lcm_no_multicast weights_refusals
-          signal_telemetry lcm_inbound)
+          signal_telemetry lcm_inbound supervisor diagnostics)
     add_rostest(test/ros/faults/${fault_test}.test DEPENDENCIES nasmc_node
       pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
   endforeach()

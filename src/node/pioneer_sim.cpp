@@ -271,6 +271,10 @@ void PioneerSim::step_and_publish(const ros::Time& stamp) {
   plant_step(command);
   nasmc_odometry odom;
   nasmc_plant_measure(&plant_, &odom);
+  // Encoders turn with a push along the robot's heading; a sideways one
+  // skids the wheels and shows in the pose only.
+  odom.speed[0] += push_[0] * std::cos(odom.pose[2]) + push_[1] * std::sin(odom.pose[2]);
+  odom.speed[1] += push_[2];
   ++samples_;
   const bool publish_odometry = odometry_every_ > 0 && samples_ % odometry_every_ == 0;
 

@@ -27,7 +27,8 @@
 // (geometry_msgs/Pose2D: moves the robot by x, y [m] and turns it by theta
 // [rad] once, odometry included), ~fault/push (geometry_msgs/Twist: an
 // outside velocity linear.x, linear.y [m/s] in the odom frame and angular.z
-// [rad/s] added to the robot's motion until a zero one comes),
+// [rad/s] added to the robot's motion until a zero one comes; the measured
+// speeds see its part along the heading, as encoders would),
 // ~fault/stuck_wheel (std_msgs/String "left" | "right" | "none") and
 // ~fault/odometry_every (std_msgs/UInt32: publish odometry every N-th
 // sample; 0 = none, 1 = normal).
