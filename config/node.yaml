@@ -22,6 +22,42 @@ odometry_jump_angle: 0.5   # [rad] likewise for the heading
 report_period: 0.0         # [s] wall period of the timing report (loop period, lateness,
                            #   odometry-to-command latency); 0 = only at shutdown
 
+# --- Tracking supervisor -----------------------------------------------------
+# A trip stops the robot: zero command, no step (adaptation frozen), ~state
+# MODE_SUPERVISOR_STOP with supervisor_trip and stop_reason, an ERROR, the
+# "tracking" diagnostic at ERROR; until ~start. After ~start the robot may
+# come back from where it stopped: until it is within max_position_error
+# again, the bound is its error at the start plus max_position_error.
+max_position_error: 0.5    # [m] control point to reference ...
+max_error_duration: 1.0    # [s] ... for longer than this: stop. Also how long a robot sent zero
+                           #   may move beyond max_idle_speed
+max_idle_speed: [0.05, 0.2] # [m/s, rad/s] measured speed beyond which a robot sent zero is moving
+                           #   (pushed, on a slope, a driver ignoring commands)
+stop_allowance: 0.5        # [s] a robot sent zero may still move this long (command delay), plus
+                           #   the time to brake from its speed at the acceleration limit
+
+# --- Diagnostics (/diagnostics, REP 107; hardware_id = the driver's namespace) ---
+diagnostic_period: 1.0     # [s] ROS time between reports (diagnostic_updater)
+diagnostics:
+  rate_tolerance: 0.2      # "odometry rate": WARN outside 1/T0 (1 +- this), ERROR with none
+  rate_window: 5           #   reports the rate is averaged over
+                           # "odometry age": ERROR for a stamp older than odom_timeout or more
+                           #   than 0.1 s in the future, WARN when none came
+  position_error_warn: 0.25 # [m] "tracking": WARN beyond; ERROR when the supervisor stopped
+  saturation_window: 10.0  # [s] "command saturation": share of the steps in this window whose
+  saturation_warn: 0.5     #   command was clipped to a speed or acceleration limit: WARN at,
+  saturation_error: 0.9    #   ERROR at
+  delay_warn: 3            # [samples] "command delay": WARN at this delay or more
+                           # "limits": WARN when the robot accelerates more slowly than the
+                           #   limits in effect (the core's observed limit)
+  g_margin_warn: 0.05      # "adaptation": WARN when g_hat is within this share of
+                           #   [g_min, g_max] of g_min (collapsed: a robot slower than assumed),
+  weight_bound_warn: 0.95  #   a weight row's norm at this share of its projection bound,
+  covariance_warn: 1.01    #   or trace(P) at this share of rls_max_trace (the trace sits at the
+                           #   cap whenever the path excites little, so 1.01 = only beyond it)
+                           # "telemetry": WARN when samples were dropped since the last report,
+                           #   ERROR when it cannot send
+
 # --- Reference -------------------------------------------------------------
 trajectory:                # same keys as a scenario's `trajectory:` (config/scenarios/*.yaml)
   type: pentagon           # pentagon | circle | square | lemniscate | waypoints

@@ -165,7 +165,8 @@ void adaptation_status(const nasmc_controller& c, const DiagnosticThresholds& t,
       problems += text;
     }
     if (s.adaptation_law == NASMC_LAW_RLS && !(cov_ratio < t.covariance_warn)) {
-      std::snprintf(text, sizeof text, "; %s covariance at its cap (no excitation)", channel[i]);
+      std::snprintf(text, sizeof text, "; %s covariance trace %.3g of its cap", channel[i],
+                    cov_ratio);
       problems += text;
     }
   }

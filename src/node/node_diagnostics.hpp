@@ -26,7 +26,10 @@ struct DiagnosticThresholds {
   int delay_warn = 3;               // [samples]
   double g_margin_warn = 0.05;      // g_hat within this share of [g_min, g_max] of g_min
   double weight_bound_warn = 0.95;  // a weight row's norm against its projection bound
-  double covariance_warn = 1.01;    // trace(P) against adaptation.rls_max_trace
+  // trace(P) against adaptation.rls_max_trace. The trace sits at the cap
+  // whenever the path excites little (straight sides at constant speed),
+  // so only a trace beyond it, a broken invariant, warns by default.
+  double covariance_warn = 1.01;
 };
 
 // "" if usable, else what is wrong, naming the parameter.

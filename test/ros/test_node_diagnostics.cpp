@@ -105,6 +105,21 @@ TEST(NodeDiagnostics, AdaptationWarnsAtABound) {
   adaptation_status(c, t, &weights);
   EXPECT_EQ(DiagnosticStatus::WARN, weights.level);
   EXPECT_NE(std::string::npos, weights.message.find("angular weights")) << weights.message;
+
+  // The covariance at its cap (little excitation) is no warning by default;
+  // a lower threshold makes it one.
+  c.state.w_f[1][0] = 0;
+  c.settings.adaptation_law = NASMC_LAW_RLS;
+  for (int j = 0; j < NASMC_RLS_PARAMS; ++j)
+    c.state.rls_cov[0][j][j] = s.rls_max_trace / NASMC_RLS_PARAMS;
+  DiagnosticStatusWrapper capped, capped_strict;
+  adaptation_status(c, t, &capped);
+  EXPECT_EQ(DiagnosticStatus::OK, capped.level) << capped.message;
+  t.covariance_warn = 0.9;
+  adaptation_status(c, t, &capped_strict);
+  EXPECT_EQ(DiagnosticStatus::WARN, capped_strict.level);
+  EXPECT_NE(std::string::npos, capped_strict.message.find("linear covariance"))
+      << capped_strict.message;
 }
 
 TEST(NodeDiagnostics, TelemetryLevels) {
