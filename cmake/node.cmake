@@ -120,4 +120,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/faults/${fault_test}.test DEPENDENCIES nasmc_node
       pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
   endforeach()
+
+  # sim.launch record:=true telemetry:=true: the bag and the LCM log of one
+  # fast run give nasmc-plot the same figures' data.
+  add_rostest(test/telemetry/bag_recording.test DEPENDENCIES nasmc_node
+    pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
 endif()

@@ -20,6 +20,12 @@
   rot_decel; the robot's own values are the dflt of parameter_descriptions)
   or p2os's max_xspeed, max_yawspeed, max_xaccel, max_yawaccel, max_xdecel,
   max_yawdecel parameters. read_driver_limits:=false ignores the driver.
+
+  telemetry:=true runs lcm-logger (launch/telemetry.launch); record:=true
+  runs rosbag record (launch/record.launch) of the odometry, cmd_vel,
+  nasmc_node/state (under ns), /tf, /tf_static and /diagnostics. Both write
+  into ~/.ros/nasmc_logs (log_dir:=DIR) with the launch's date:
+  <log_prefix>-YYYYmmdd-HHMMSS.lcmlog and .bag. nasmc-plot reads either.
 -->
 <launch>
   <arg name="driver" default="rosaria"/>
@@ -49,6 +55,8 @@
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="log_dir" default=""/>
   <arg name="log_prefix" default="nasmc"/>
+  <!-- rosbag record into ~/.ros/nasmc_logs/<log_prefix>-<date>.bag. -->
+  <arg name="record" default="false"/>
 
   <arg name="rosaria" value="$(eval driver == 'rosaria')"/>
   <arg name="p2os" value="$(eval driver == 'p2os')"/>
@@ -77,6 +85,13 @@
   </group>
   <include if="$(arg telemetry)" file="$(find nasmc)/launch/telemetry.launch">
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="log_dir" value="$(arg log_dir)"/>
+    <arg name="log_prefix" value="$(arg log_prefix)"/>
+  </include>
+  <include if="$(arg record)" file="$(find nasmc)/launch/record.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="odom_topic" value="$(eval 'pose' if p2os else 'RosAria/pose')"/>
+    <arg name="cmd_vel_topic" value="$(eval 'cmd_vel' if p2os else 'RosAria/cmd_vel')"/>
     <arg name="log_dir" value="$(arg log_dir)"/>
     <arg name="log_prefix" value="$(arg log_prefix)"/>
   </include>

@@ -16,6 +16,12 @@
   firmware_max_accel:="[0.3, 1.745]" (and firmware_max_decel) replace the
   scenario's plant.max_accel. nasmc_node reads them unless
   read_driver_limits:=false.
+
+  telemetry:=true and record:=true log the run as in nasmc.launch: an
+  lcm-logger log and a rosbag bag, side by side in ~/.ros/nasmc_logs
+  (log_dir:=DIR), named <log_prefix>-YYYYmmdd-HHMMSS.lcmlog and .bag:
+
+    roslaunch nasmc sim.launch fast:=true real_time_factor:=10 telemetry:=true record:=true
 -->
 <launch>
   <arg name="ns" default="/"/>
@@ -40,6 +46,10 @@
   <!-- LCM telemetry and lcm-logger, as in nasmc.launch. -->
   <arg name="telemetry" default="false"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <!-- rosbag record of the run, as in nasmc.launch. -->
+  <arg name="record" default="false"/>
+  <arg name="log_dir" default=""/>
+  <arg name="log_prefix" default="nasmc"/>
   <!-- [m/s^2, rad/s^2] as a YAML list; "" = the scenario's plant.max_accel. -->
   <arg name="firmware_max_accel" default=""/>
   <arg name="firmware_max_decel" default=""/>
@@ -92,6 +102,9 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="telemetry" value="$(arg telemetry)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="log_dir" value="$(arg log_dir)"/>
+    <arg name="log_prefix" value="$(arg log_prefix)"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -44,6 +44,16 @@ float64[2] delta_hat
 float64 weight_norm_f        # Frobenius norms of W_f, W_g, W_delta
 float64 weight_norm_g
 float64 weight_norm_delta
+# Network weights after the step, as the LCM telemetry's Wf, Wg, Wdelta:
+# W_f^T and W_delta^T row-major, channel-major (index 5 i + j: channel i,
+# neuron j; nasmc_node checks that the core has 5 neurons), W_g^T's diagonal.
+float64[10] w_f
+float64[2] w_g
+float64[10] w_delta
+# The core's nasmc_f_structure and nasmc_adaptation_law codes
+# (telemetry_t's F_STRUCTURE_* and ADAPTATION_LAW_*).
+uint8 f_structure
+uint8 adaptation_law
 
 # Limits. max_accel is what the node applies (the tighter of its own
 # setting, the URDF and the driver: ~limits says which); accel_limit is

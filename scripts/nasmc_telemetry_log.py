@@ -1,7 +1,8 @@
 """Reading nasmc telemetry: lcm-logger event logs of nasmc.telemetry_t,
-nasmc_sim --csv files and live LCM traffic, as rows (field name -> number),
-and the lcm-gen Python class of the type. Used by nasmc-plot; needs only
-the standard library (Debian has no LCM Python binding)."""
+rosbag bags of nasmc_node's ~state, nasmc_sim --csv files and live LCM
+traffic, as rows (field name -> number), and the lcm-gen Python class of the
+type. Used by nasmc-plot; needs only the standard library (Debian has no LCM
+Python binding), and python3-rosbag for bags."""
 
 import csv
 import importlib.util
@@ -138,6 +139,127 @@ def records_from_log(path, telemetry_t, channel_filter, stats):
         row = flatten(message)
         row["channel"] = channel
         yield row
+
+
+# --------------------------------------------------------------------------
+# rosbag bags (launch/record.launch): nasmc/ControllerState of ~state.
+
+BAG_MAGIC = b"#ROSBAG V2.0\n"
+STATE_TYPE = "nasmc/ControllerState"
+STATE_MODE_RUNNING = 1  # ControllerState.MODE_RUNNING: a step was taken
+
+# ControllerState fields -> telemetry_t names, where both mean the same value
+# of the same step; arrays become name0, name1 ... as flatten() names them.
+STATE_AS_TELEMETRY = {
+    "status": "status", "step": "controller_steps",
+    "reference": "ref_point", "control_point": "point",
+    "pose_error": "pose_error", "speed": "x", "x_ref": "x_ref", "e": "e",
+    "s": "S", "u": "u", "f_hat": "f_hat", "g_hat": "g_hat",
+    "delta_hat": "delta_hat", "max_accel": "max_accel",
+    "accel_limit": "accel_limit", "delay_steps": "delay_steps",
+    "reference_lag": "reference_lag",
+    "f_structure": "f_structure", "adaptation_law": "adaptation_law",
+}
+# Kept under their own names: the telemetry has no such field, or one that
+# means something else (reference_rate there is the governor's request, on
+# ~state the rate the reference clock applied). position_error is left out:
+# nasmc-plot reads that name as the CSV's error on the true pose.
+STATE_OWN_FIELDS = ("trajectory_time", "odometry_age", "max_speed")
+STATE_RENAMED = {"reference_rate": "applied_reference_rate",
+                 "weight_norm_f": "weight_norm0",
+                 "weight_norm_g": "weight_norm1",
+                 "weight_norm_delta": "weight_norm2"}
+NETWORK_NEURONS = 5  # ControllerState's w_f, w_delta: 2 x 5, channel-major
+
+
+def is_bag(path):
+    with open(path, "rb") as f:
+        return f.read(len(BAG_MAGIC)) == BAG_MAGIC
+
+
+def _open_bag(path):
+    try:
+        import rosbag
+    except ImportError:
+        sys.exit("nasmc-plot: %s is a rosbag bag: reading it needs "
+                 "python3-rosbag (scripts/install-deps)" % path)
+    try:
+        return rosbag.Bag(path)
+    except rosbag.ROSBagException as exc:
+        # An unindexed bag (recorder killed): `rosbag reindex` repairs it.
+        sys.exit("nasmc-plot: %s: %s (a bag whose recording was cut off: "
+                 "try `rosbag reindex`)" % (path, exc))
+
+
+def state_row(message):
+    """One ~state message of a control step -> a row named like the
+    telemetry's; utime is the header stamp in whole microseconds, truncated
+    as nasmc_node truncates the telemetry's. Fields a bag of an older
+    ControllerState lacks (the weights) are left out."""
+    row = {"utime": message.header.stamp.to_nsec() // 1000,
+           "controller": message.controller}
+    for field, name in STATE_AS_TELEMETRY.items():
+        if hasattr(message, field):
+            _put(row, name, getattr(message, field))
+    for field in STATE_OWN_FIELDS:
+        _put(row, field, getattr(message, field))
+    for field, name in STATE_RENAMED.items():
+        row[name] = getattr(message, field)
+    for field, name in (("w_f", "Wf"), ("w_delta", "Wdelta")):
+        if not hasattr(message, field):
+            continue
+        values = list(getattr(message, field))
+        for i in range(2):
+            for j in range(NETWORK_NEURONS):
+                row["%s%d_%d" % (name, i, j)] = values[NETWORK_NEURONS * i + j]
+    if hasattr(message, "w_g"):
+        _put(row, "Wg", message.w_g)
+    return row
+
+
+def _put(row, name, value):
+    if isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            row["%s%d" % (name, i)] = item
+    else:
+        row[name] = value
+
+
+def records_from_bag(path, channel_filter, stats):
+    """Rows of every nasmc/ControllerState topic of a bag (the channel is
+    the topic), one per control step: ~state messages of periods without a
+    step (idle, waiting, odometry fault) are counted in stats["no_step"].
+    sequence is the message's index on its topic, as the telemetry counts
+    every sample offered."""
+    bag = _open_bag(path)
+    try:
+        topics = bag.get_type_and_topic_info().topics
+        state_topics = sorted(
+            t for t, info in topics.items() if info.msg_type == STATE_TYPE
+            and (channel_filter is None or channel_filter.fullmatch(t)))
+        if not state_topics:
+            print("nasmc-plot: %s: no %s topic (topics: %s)"
+                  % (path, STATE_TYPE, ", ".join(sorted(topics)) or "none"),
+                  file=sys.stderr)
+            return
+        counts = {}
+        for topic, message, _ in bag.read_messages(topics=state_topics):
+            sequence = counts.get(topic, 0)
+            counts[topic] = sequence + 1
+            if message.mode != STATE_MODE_RUNNING:
+                stats["no_step"] = stats.get("no_step", 0) + 1
+                continue
+            row = state_row(message)
+            if "Wg0" not in row and not stats.get("old_state"):
+                stats["old_state"] = 1
+                print("nasmc-plot: %s: %s is an older ControllerState "
+                      "without the weights: no weights figure" % (path, topic),
+                      file=sys.stderr)
+            row["sequence"] = sequence
+            row["channel"] = topic
+            yield row
+    finally:
+        bag.close()
 
 
 # nasmc_sim --csv columns -> telemetry field names. Any other column named

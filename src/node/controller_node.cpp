@@ -799,6 +799,15 @@ void ControllerNode::publish_step_state(nasmc::ControllerState* state, const nas
   state->weight_norm_f = out.weight_norm_f;
   state->weight_norm_g = out.weight_norm_g;
   state->weight_norm_delta = out.weight_norm_delta;
+  // The weights flattened channel-major, as telemetry_t's Wf, Wg, Wdelta (for bags).
+  static_assert(sizeof(state->w_f) == sizeof(controller_.state.w_f) &&
+                    sizeof(state->w_delta) == sizeof(controller_.state.w_delta),
+                "ControllerState.msg sizes w_f and w_delta for 5 neurons");
+  std::memcpy(state->w_f.data(), controller_.state.w_f, sizeof(controller_.state.w_f));
+  std::memcpy(state->w_delta.data(), controller_.state.w_delta, sizeof(controller_.state.w_delta));
+  std::memcpy(state->w_g.data(), controller_.state.w_g, sizeof(controller_.state.w_g));
+  state->f_structure = static_cast<uint8_t>(controller_.settings.f_structure);
+  state->adaptation_law = static_cast<uint8_t>(controller_.settings.adaptation_law);
   state->delay_steps = out.delay_steps;
   state->reference_rate = rate;
   state->reference_lag = out.reference_lag;
