@@ -17,6 +17,7 @@ import time
 import unittest
 
 import rosbag
+import rosgraph
 import roslib.packages
 import rospy
 import rostest
@@ -27,7 +28,11 @@ PKG_DIR = roslib.packages.get_pkg_dir(PKG)
 NS = 'robot1'
 PREFIX = 'bagtest'
 LCM_URL = 'udpm://239.255.76.67:7743?ttl=0'  # this test's own port
-STEPS = 50  # control steps to record: 5 simulated s at T0 = 0.1 s
+STEPS = 50  # control steps both files must hold: 5 simulated s at T0 = 0.1 s
+# Steps run after the recorder subscribed: it connects a few steps later.
+RUN_STEPS = STEPS + 30
+STATE_TOPIC = '/%s/nasmc_node/state' % NS
+RECORDER = '/%s/nasmc_bag_recorder' % NS
 SLOWDOWN = float(os.environ.get('NASMC_TEST_SLOWDOWN', '1'))
 REAL_TIME_FACTOR = 10.0 / SLOWDOWN
 # What the figures draw (fig3, fig4, fig5, sliding_surfaces, weights).
@@ -66,9 +71,20 @@ class BagRecording(unittest.TestCase):
         if msg.mode == ControllerState.MODE_RUNNING:
             self.running_steps += 1
 
+    def recorder_subscribed(self):
+        """Whether rosbag record (it takes a wall second or two to start,
+        so a fast run's first steps are in the LCM log only) listens."""
+        try:
+            _, subscribers, _ = rosgraph.Master('/bag_recording_test').getSystemState()
+        except Exception:  # noqa: BLE001 (master busy: ask again)
+            return False
+        return any(topic == STATE_TOPIC and any(n.startswith(RECORDER) for n in nodes)
+                   for topic, nodes in subscribers)
+
     def record_run(self):
-        """sim.launch with both loggers until STEPS steps, stopped with
-        SIGINT as Ctrl-C stops it; returns what roslaunch printed."""
+        """sim.launch with both loggers until STEPS steps after the bag
+        recorder subscribed, stopped with SIGINT as Ctrl-C stops it;
+        returns the log directory and what roslaunch printed."""
         log_dir = os.path.join(self.work, 'logs')
         launch_log = open(os.path.join(self.work, 'roslaunch.log'), 'w+')
         launch = subprocess.Popen(
@@ -77,14 +93,19 @@ class BagRecording(unittest.TestCase):
              'record:=true', 'lcm_url:=' + LCM_URL, 'log_dir:=' + log_dir,
              'log_prefix:=' + PREFIX, 'output:=screen'],
             stdout=launch_log, stderr=subprocess.STDOUT)
-        sub = rospy.Subscriber('/%s/nasmc_node/state' % NS, ControllerState,
+        sub = rospy.Subscriber(STATE_TOPIC, ControllerState,
                                self.on_state, queue_size=100)
         deadline = time.time() + 60
-        while self.running_steps < STEPS and time.time() < deadline \
+        while not self.recorder_subscribed() and time.time() < deadline \
+                and launch.poll() is None:
+            time.sleep(0.05)
+        before = self.running_steps
+        while self.running_steps < before + RUN_STEPS and time.time() < deadline \
                 and launch.poll() is None:
             time.sleep(0.05)
         sub.unregister()
-        steps = self.running_steps
+        steps = self.running_steps - before
+        print('control steps before the recorder listened: %d' % before)
         if launch.poll() is None:
             launch.send_signal(signal.SIGINT)
             try:
@@ -95,22 +116,22 @@ class BagRecording(unittest.TestCase):
         launch_log.seek(0)
         text = launch_log.read()
         launch_log.close()
-        self.assertGreaterEqual(steps, STEPS, 'only %d steps seen:\n%s'
-                                % (steps, text[-3000:]))
+        self.assertGreaterEqual(steps, RUN_STEPS, 'only %d steps seen while '
+                                'recording:\n%s' % (steps, text[-3000:]))
         return log_dir, text
 
-    def plot(self, path, name):
+    def plot(self, path, name, png):
         out = os.path.join(self.work, 'png_' + name)
         dump = os.path.join(self.work, name + '.tsv')
         result = subprocess.run(
             [sys.executable, os.path.join(PKG_DIR, 'scripts', 'nasmc-plot'),
-             '--out', out, '--dump', dump, path],
+             '--out', out, '--dump', dump, path] + ([] if png else ['--no-png']),
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             universal_newlines=True, timeout=120)
         self.assertEqual(result.returncode, 0, result.stdout)
         print('nasmc-plot %s:\n%s' % (name, result.stdout))
         header, rows = read_dump(dump)
-        return header, rows, sorted(os.listdir(out))
+        return header, rows, sorted(os.listdir(out)) if png else []
 
     def test_bag_and_lcm_log_give_the_same_figures(self):
         rospy.init_node('bag_recording_test')
@@ -137,10 +158,13 @@ class BagRecording(unittest.TestCase):
             self.assertEqual(topics[topic].msg_type, msg_type)
             self.assertGreater(topics[topic].message_count, 0, topic)
 
-        bag_header, bag_rows, bag_pngs = self.plot(bags[0], 'bag')
-        lcm_header, lcm_rows, lcm_pngs = self.plot(logs[0], 'lcm')
-        self.assertEqual(bag_pngs, lcm_pngs)
-        self.assertIn('weights_nasmc.png', bag_pngs)
+        # The LCM log's figures are test_telemetry_tools' (drawing takes
+        # seconds): the bag must give every one of them for an NA-SMC run.
+        bag_header, bag_rows, bag_pngs = self.plot(bags[0], 'bag', True)
+        lcm_header, lcm_rows, _ = self.plot(logs[0], 'lcm', False)
+        self.assertEqual(bag_pngs, ['fig3_speeds_nasmc.png', 'fig4_path.png',
+                                    'fig5_error_norm.png', 'sliding_surfaces.png',
+                                    'weights_nasmc.png'])
         self.assertEqual({r['run'] for r in bag_rows}, {'nasmc'})
         self.assertEqual({r['run'] for r in lcm_rows}, {'nasmc'})
 
@@ -151,11 +175,16 @@ class BagRecording(unittest.TestCase):
         common_times = sorted(set(bag_by_time) & set(lcm_by_time))
         print('control steps: bag %d, LCM log %d, both %d'
               % (len(bag_rows), len(lcm_rows), len(common_times)))
-        self.assertGreaterEqual(len(common_times), STEPS - 5)
-        # At most the first few steps before a recorder was connected
-        # (or a datagram) may be missing from one of them.
-        self.assertGreaterEqual(len(common_times), 0.9 * len(bag_rows))
-        self.assertGreaterEqual(len(common_times), 0.9 * len(lcm_rows))
+        self.assertGreaterEqual(len(common_times), STEPS)
+        # Between the later start and the earlier end, each file holds every
+        # step the other does (a lost datagram or two aside).
+        first, last = common_times[0], common_times[-1]
+        for name, times in (('bag', bag_by_time), ('LCM log', lcm_by_time)):
+            inside = [t for t in times if first <= t <= last]
+            self.assertLessEqual(len(inside) - len(common_times), 2,
+                                 '%s: %d steps between %d and %d, %d in both'
+                                 % (name, len(inside), first, last,
+                                    len(common_times)))
 
         shared = [c for c in bag_header if c in lcm_header and c not in
                   ('run', 'channel', 'sequence', 'utime')]
