@@ -115,10 +115,11 @@ install(FILES ${NASMC_LCM_TYPES}
 install(DIRECTORY ${NASMC_LCM_PYTHON_DIR}/
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcmtypes/python)
 install(PROGRAMS scripts/nasmc-plot scripts/nasmc-spy scripts/nasmc-lcm-logger
-  scripts/nasmc-telemetry-soak
+  scripts/nasmc-telemetry-soak scripts/nasmc-bag-recorder
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# nasmc-plot imports it from its own directory.
-install(FILES scripts/nasmc_telemetry_log.py
+# nasmc-plot imports the first from its own directory, the loggers source
+# the second from theirs.
+install(FILES scripts/nasmc_telemetry_log.py scripts/nasmc_log_file.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
