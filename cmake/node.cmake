@@ -129,4 +129,16 @@ if(CATKIN_ENABLE_TESTING)
   # fast run give nasmc-plot the same figures' data.
   add_rostest(test/telemetry/bag_recording.test DEPENDENCIES nasmc_node
     pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
+  # telemetry_t.step_time decoded from nasmc_node's and nasmc_sim's logs.
+  add_rostest(test/telemetry/step_time_field.test DEPENDENCIES nasmc_node
+    pioneer_sim_node nasmc_sim ${PROJECT_NAME}_generate_messages_py)
+
+  # Two simulated hours (about 2 minutes at 60x): the node's memory stays
+  # flat and tracking holds. Not in the sanitized build: the sanitizers'
+  # allocator quarantine holds freed memory (the RSS would be theirs), and
+  # its slowed robots would not reach 40x.
+  if(NOT NASMC_SANITIZE)
+    add_rostest(test/ros/long/long_run.test DEPENDENCIES nasmc_node
+      pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
+  endif()
 endif()
