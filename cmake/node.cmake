@@ -129,6 +129,9 @@ if(CATKIN_ENABLE_TESTING)
   # fast run give nasmc-plot the same figures' data.
   add_rostest(test/telemetry/bag_recording.test DEPENDENCIES nasmc_node
     pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
+  # The loggers continue in new pieces past their split size.
+  add_rostest(test/telemetry/log_pieces.test DEPENDENCIES nasmc_sim
+    ${PROJECT_NAME}_generate_messages_py)
   # telemetry_t.step_time decoded from nasmc_node's and nasmc_sim's logs.
   add_rostest(test/telemetry/step_time_field.test DEPENDENCIES nasmc_node
     pioneer_sim_node nasmc_sim ${PROJECT_NAME}_generate_messages_py)

@@ -57,6 +57,10 @@
   <arg name="log_prefix" default="nasmc"/>
   <!-- rosbag record into ~/.ros/nasmc_logs/<log_prefix>-<date>.bag. -->
   <arg name="record" default="false"/>
+  <!-- [MB] both logs continue in a new piece past this size (every piece
+       kept unless log_max_files > 0: then only the newest that many); 0 = one file. -->
+  <arg name="log_split_mb" default="0"/>
+  <arg name="log_max_files" default="0"/>
 
   <arg name="rosaria" value="$(eval driver == 'rosaria')"/>
   <arg name="p2os" value="$(eval driver == 'p2os')"/>
@@ -87,6 +91,8 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="log_dir" value="$(arg log_dir)"/>
     <arg name="log_prefix" value="$(arg log_prefix)"/>
+    <arg name="log_split_mb" value="$(arg log_split_mb)"/>
+    <arg name="log_max_files" value="$(arg log_max_files)"/>
   </include>
   <include if="$(arg record)" file="$(find nasmc)/launch/record.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -94,5 +100,7 @@
     <arg name="cmd_vel_topic" value="$(eval 'cmd_vel' if p2os else 'RosAria/cmd_vel')"/>
     <arg name="log_dir" value="$(arg log_dir)"/>
     <arg name="log_prefix" value="$(arg log_prefix)"/>
+    <arg name="log_split_mb" value="$(arg log_split_mb)"/>
+    <arg name="log_max_files" value="$(arg log_max_files)"/>
   </include>
 </launch>

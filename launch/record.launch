@@ -26,10 +26,14 @@
   <arg name="log_dir" default=""/>
   <!-- First part of the file name: one recorder per robot needs its own. -->
   <arg name="log_prefix" default="nasmc"/>
+  <!-- [MB] a new bag past this size (NAME_0.bag, _1.bag, ...); 0 = one bag. -->
+  <arg name="log_split_mb" default="0"/>
+  <!-- With log_split_mb: keep only the newest this many bags; 0 = every one. -->
+  <arg name="log_max_files" default="0"/>
 
   <group ns="$(arg ns)">
     <node pkg="nasmc" type="nasmc-bag-recorder" name="nasmc_bag_recorder"
           output="screen"
-          args="--dir=$(arg log_dir) --prefix=$(arg log_prefix) $(arg odom_topic) $(arg cmd_vel_topic) $(arg state_topic) /tf /tf_static /diagnostics $(arg extra_topics)"/>
+          args="--dir=$(arg log_dir) --prefix=$(arg log_prefix) --split-mb=$(arg log_split_mb) --max-files=$(arg log_max_files) $(arg odom_topic) $(arg cmd_vel_topic) $(arg state_topic) /tf /tf_static /diagnostics $(arg extra_topics)"/>
   </group>
 </launch>

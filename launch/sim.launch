@@ -50,6 +50,8 @@
   <arg name="record" default="false"/>
   <arg name="log_dir" default=""/>
   <arg name="log_prefix" default="nasmc"/>
+  <arg name="log_split_mb" default="0"/>
+  <arg name="log_max_files" default="0"/>
   <!-- [m/s^2, rad/s^2] as a YAML list; "" = the scenario's plant.max_accel. -->
   <arg name="firmware_max_accel" default=""/>
   <arg name="firmware_max_decel" default=""/>
@@ -105,6 +107,8 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="log_dir" value="$(arg log_dir)"/>
     <arg name="log_prefix" value="$(arg log_prefix)"/>
+    <arg name="log_split_mb" value="$(arg log_split_mb)"/>
+    <arg name="log_max_files" value="$(arg log_max_files)"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

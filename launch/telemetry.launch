@@ -24,8 +24,12 @@
   <arg name="log_dir" default=""/>
   <!-- First part of the file name: one logger per robot needs its own. -->
   <arg name="log_prefix" default="nasmc"/>
+  <!-- [MB] a new piece of the log past this size (FILE.00, .01, ...); 0 = one file. -->
+  <arg name="log_split_mb" default="0"/>
+  <!-- With log_split_mb: keep only the newest this many pieces; 0 = every piece. -->
+  <arg name="log_max_files" default="0"/>
 
   <node pkg="nasmc" type="nasmc-lcm-logger" name="nasmc_lcm_logger"
         output="screen"
-        args="--lcm-url=$(arg lcm_url) --channel=$(arg channel) --dir=$(arg log_dir) --prefix=$(arg log_prefix)"/>
+        args="--lcm-url=$(arg lcm_url) --channel=$(arg channel) --dir=$(arg log_dir) --prefix=$(arg log_prefix) --split-mb=$(arg log_split_mb) --max-files=$(arg log_max_files)"/>
 </launch>

@@ -45,8 +45,9 @@ class LongRun(unittest.TestCase):
         from nasmc.msg import ControllerState
         rospy.Subscriber('/nasmc_node/state', ControllerState, self.on_state,
                          queue_size=2000)
-        rospy.Subscriber('/nasmc_node/travelled_path', Path, self.on_path,
-                         queue_size=2)
+        if rospy.get_param('~watch_path', True):
+            rospy.Subscriber('/nasmc_node/travelled_path', Path, self.on_path,
+                             queue_size=2)
 
     def on_state(self, msg):
         with self.lock:
@@ -107,6 +108,7 @@ class LongRun(unittest.TestCase):
         self.assertGreaterEqual(reached, duration, 'stopped at %.0f s:\n%s'
                                 % (reached, node.text()[-3000:]))
         self.assertGreaterEqual(achieved, min_factor)
+        rospy.loginfo('long run: VmRSS [KiB] by simulated time: %s', samples[::20])
         self.assertLess(rss_max - rss_start, 1024,
                         'VmRSS grew from %d KiB: %s' % (rss_start, samples[::60]))
         with self.lock:
