@@ -49,9 +49,11 @@ struct Metrics {
 };
 
 // Runs the scenario with the settings (type included). The oracle is given
-// the plant's current theta at every step. observer may be null.
+// the plant's current theta at every step unless oracle_keeps_theta, when
+// it keeps the settings' oracle.theta (an identified robot, say). observer
+// may be null.
 Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings,
-                        StepObserver* observer);
+                        StepObserver* observer, bool oracle_keeps_theta = false);
 
 // Controller settings for a scenario: config/nasmc.yaml (or config_path),
 // the scenario's `controller:` overrides, T0 and a from the scenario, the

@@ -11,6 +11,16 @@
  *   LEMNISCATE figure eight of Gerono: center + (s sin wt, (s/2) sin 2wt)
  *              with s = size, w = 2 pi / period.
  *   WAYPOINTS  time-stamped points, linear in between, held after the last.
+ *   IDENTIFICATION  a path that excites both speed channels for
+ *              identifying the robot (nasmc_identify): the Lissajous curve
+ *              center + h (sin 3p, sin 2p), h = 0.4 size, so the reference
+ *              stays in the middle 80 % of the square of side `size` about
+ *              `center`. The phase rate w (dp/dt) is the largest that keeps
+ *              the path speed <= `speed`, its acceleration <= `accel`, its
+ *              heading rate <= `turn_rate` and the heading's acceleration
+ *              <= `turn_accel`; it starts from rest at `center`, the phase
+ *              rate rising smoothly from 0 to w over the ramp time
+ *              nasmc_identification_ramp_time().
  */
 #ifndef NASMC_TRAJECTORY_H
 #define NASMC_TRAJECTORY_H
@@ -27,16 +37,22 @@ typedef enum {
     NASMC_TRAJ_SQUARE,
     NASMC_TRAJ_LEMNISCATE,
     NASMC_TRAJ_WAYPOINTS,
+    NASMC_TRAJ_IDENTIFICATION,
     NASMC_TRAJ_TYPE_COUNT
 } nasmc_trajectory_type;
 
 typedef struct {
     nasmc_trajectory_type type;
-    double size;      /* polygon side, lemniscate half-width [m] */
+    double size;      /* polygon side, lemniscate half-width, identification square [m] */
     double radius;    /* circle [m] */
-    double speed;     /* path speed [m/s] (polygons, circle) */
+    double speed;     /* path speed [m/s] (polygons, circle); identification: peak */
     double period;    /* lemniscate period [s] */
-    double center[2]; /* circle, lemniscate [m] */
+    double center[2]; /* circle, lemniscate, identification [m] */
+    /* identification: peak path acceleration [m/s^2], heading rate [rad/s]
+     * and heading acceleration [rad/s^2] */
+    double accel;
+    double turn_rate;
+    double turn_accel;
     double start[2];  /* polygons [m] */
     double heading;   /* polygons: first side [rad] */
     int waypoint_count;
@@ -65,6 +81,11 @@ void nasmc_trajectory_samples(const nasmc_trajectory *t, double time, double t0,
 
 /* The heading of the path at time [rad]: where the robot should face. */
 double nasmc_trajectory_heading(const nasmc_trajectory *t, double time);
+
+/* Identification path: its phase rate w [rad/s] (the largest within the
+ * four limits) and the time over which it rises from 0 to w [s]. */
+double nasmc_identification_phase_rate(const nasmc_trajectory *t);
+double nasmc_identification_ramp_time(const nasmc_trajectory *t);
 
 const char *nasmc_trajectory_type_name(nasmc_trajectory_type type);
 /* NASMC_TRAJ_TYPE_COUNT for an unknown name. */

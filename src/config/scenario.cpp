@@ -93,13 +93,15 @@ nasmc_trajectory parse_trajectory(const YAML::Node& node, const std::string& whe
   nasmc_trajectory_default(&t);
   if (!node || node.IsNull()) return t;
   check_keys(node,
-             {"type", "size", "radius", "speed", "period", "center", "start", "heading", "points"},
+             {"type", "size", "radius", "speed", "period", "center", "start", "heading", "points",
+              "accel", "turn_rate", "turn_accel"},
              sec, where);
   if (node["type"]) {
     const std::string type = yaml_word(node["type"], dotted(sec, "type"), where);
     t.type = nasmc_trajectory_type_from_name(type.c_str());
     require(t.type != NASMC_TRAJ_TYPE_COUNT, where, dotted(sec, "type"),
-            "must be pentagon, circle, square, lemniscate or waypoints (got '" + type + "')");
+            "must be pentagon, circle, square, lemniscate, waypoints or identification (got '" +
+                type + "')");
   }
   if (t.type == NASMC_TRAJ_CIRCLE) t.center[1] = t.radius;
   if (node["size"]) t.size = number(node["size"], dotted(sec, "size"), where);
@@ -112,6 +114,10 @@ nasmc_trajectory parse_trajectory(const YAML::Node& node, const std::string& whe
   if (node["center"]) numbers(node["center"], dotted(sec, "center"), where, 2, false, t.center);
   if (node["start"]) numbers(node["start"], dotted(sec, "start"), where, 2, false, t.start);
   if (node["heading"]) t.heading = number(node["heading"], dotted(sec, "heading"), where);
+  if (node["accel"]) t.accel = number(node["accel"], dotted(sec, "accel"), where);
+  if (node["turn_rate"]) t.turn_rate = number(node["turn_rate"], dotted(sec, "turn_rate"), where);
+  if (node["turn_accel"])
+    t.turn_accel = number(node["turn_accel"], dotted(sec, "turn_accel"), where);
   if (t.type == NASMC_TRAJ_LEMNISCATE && node["speed"] && !node["period"]) {
     require(t.speed > 0.0 && t.size > 0.0, where, dotted(sec, "speed"), "and size must be > 0");
     t.period = lemniscate_length(t.size) / t.speed;
@@ -147,7 +153,9 @@ const std::map<nasmc_trajectory_type, std::set<std::string>>& keys_by_type() {
       {NASMC_TRAJ_SQUARE, {"type", "size", "speed", "start", "heading"}},
       {NASMC_TRAJ_CIRCLE, {"type", "radius", "speed", "center"}},
       {NASMC_TRAJ_LEMNISCATE, {"type", "size", "speed", "period", "center"}},
-      {NASMC_TRAJ_WAYPOINTS, {"type", "points"}}};
+      {NASMC_TRAJ_WAYPOINTS, {"type", "points"}},
+      {NASMC_TRAJ_IDENTIFICATION,
+       {"type", "size", "speed", "accel", "turn_rate", "turn_accel", "center"}}};
   return keys;
 }
 
@@ -260,6 +268,14 @@ std::string trajectory_speed_problem(const nasmc_trajectory& t, const double max
                " is above " + ang_limit;
       return "";
     }
+    case NASMC_TRAJ_IDENTIFICATION:
+      // its peaks stay within speed and turn_rate by construction
+      if (above(t.speed, max_speed[0]))
+        return "trajectory.speed " + short_number(t.speed) + " m/s is above " + lin_limit;
+      if (above(t.turn_rate, max_speed[1]))
+        return "trajectory.turn_rate " + short_number(t.turn_rate) + " rad/s is above " +
+               ang_limit;
+      return "";
     case NASMC_TRAJ_WAYPOINTS:
       for (int i = 1; i < t.waypoint_count; ++i) {
         const double speed = std::hypot(t.waypoint[i][0] - t.waypoint[i - 1][0],
@@ -298,6 +314,12 @@ std::string scenario_to_yaml(const Scenario& sc, const std::string& description)
       break;
     case NASMC_TRAJ_LEMNISCATE:
       y << "  size: " << exact_number(t.size) << "\n  period: " << exact_number(t.period)
+        << "\n  center: " << exact_list(t.center, 2) << "\n";
+      break;
+    case NASMC_TRAJ_IDENTIFICATION:
+      y << "  size: " << exact_number(t.size) << "\n  speed: " << exact_number(t.speed)
+        << "\n  accel: " << exact_number(t.accel) << "\n  turn_rate: " << exact_number(t.turn_rate)
+        << "\n  turn_accel: " << exact_number(t.turn_accel)
         << "\n  center: " << exact_list(t.center, 2) << "\n";
       break;
     case NASMC_TRAJ_WAYPOINTS:

@@ -8,7 +8,8 @@
 #define NASMC_PI 3.14159265358979323846
 
 static const char *const kTrajName[NASMC_TRAJ_TYPE_COUNT] = {"pentagon", "circle", "square",
-                                                             "lemniscate", "waypoints"};
+                                                             "lemniscate", "waypoints",
+                                                             "identification"};
 
 const char *nasmc_trajectory_type_name(nasmc_trajectory_type type)
 {
@@ -33,6 +34,49 @@ void nasmc_trajectory_default(nasmc_trajectory *t)
     t->radius = 1.0;
     t->speed = 0.2;
     t->period = 60.0;
+    /* the safe design limits of published Pioneer work */
+    t->accel = 0.3;
+    t->turn_rate = 1.745;
+    t->turn_accel = 1.745;
+}
+
+/* Identification path center + h (sin 3p, sin 2p): peaks over a period
+ * per unit of h and of the phase rate, from sampling the analytic
+ * derivatives on 2e6 points (test_plant_trajectory.cpp checks them), each
+ * rounded up: path speed (sqrt 13, at p = 0), path acceleration, heading
+ * rate (independent of h) and heading acceleration per w^2. */
+#define IDENT_AMPLITUDE 0.4
+#define IDENT_PEAK_SPEED 3.6056
+#define IDENT_PEAK_ACCEL 9.6568
+#define IDENT_PEAK_TURN 10.3618
+#define IDENT_PEAK_TURN_ACCEL 69.076
+/* Steady peaks use this share of the acceleration limits; the start ramp
+ * adds at most IDENT_RAMP_SHARE of each limit on top of what the share
+ * leaves free (min over the ramp of (1 - 0.8 s^2) / s' is 0.37 for the
+ * smoothstep s). */
+#define IDENT_STEADY_SHARE 0.8
+#define IDENT_RAMP_SHARE 0.35
+
+double nasmc_identification_phase_rate(const nasmc_trajectory *t)
+{
+    const double h = IDENT_AMPLITUDE * t->size;
+    double w = t->speed / (IDENT_PEAK_SPEED * h);
+    const double w_turn = t->turn_rate / IDENT_PEAK_TURN;
+    const double w_accel = sqrt(IDENT_STEADY_SHARE * t->accel / (IDENT_PEAK_ACCEL * h));
+    const double w_turn_accel = sqrt(IDENT_STEADY_SHARE * t->turn_accel / IDENT_PEAK_TURN_ACCEL);
+    if (w_turn < w) w = w_turn;
+    if (w_accel < w) w = w_accel;
+    if (w_turn_accel < w) w = w_turn_accel;
+    return w;
+}
+
+double nasmc_identification_ramp_time(const nasmc_trajectory *t)
+{
+    const double h = IDENT_AMPLITUDE * t->size;
+    const double w = nasmc_identification_phase_rate(t);
+    const double linear = IDENT_PEAK_SPEED * h * w / (IDENT_RAMP_SHARE * t->accel);
+    const double turn = IDENT_PEAK_TURN * w / (IDENT_RAMP_SHARE * t->turn_accel);
+    return linear > turn ? linear : turn;
 }
 
 static int fail(char *message, int len, const char *text)
@@ -80,6 +124,18 @@ int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message, int mess
                             "trajectory.points: times must increase strictly");
         }
         return 0;
+    case NASMC_TRAJ_IDENTIFICATION:
+        if (!(isfinite(t->size) && t->size > 0.0))
+            return fail(message, message_len, "trajectory.size must be > 0 m");
+        if (!(isfinite(t->speed) && t->speed > 0.0))
+            return fail(message, message_len, "trajectory.speed must be > 0 m/s");
+        if (!(isfinite(t->accel) && t->accel > 0.0))
+            return fail(message, message_len, "trajectory.accel must be > 0 m/s^2");
+        if (!(isfinite(t->turn_rate) && t->turn_rate > 0.0))
+            return fail(message, message_len, "trajectory.turn_rate must be > 0 rad/s");
+        if (!(isfinite(t->turn_accel) && t->turn_accel > 0.0))
+            return fail(message, message_len, "trajectory.turn_accel must be > 0 rad/s^2");
+        return 0;
     default: return fail(message, message_len, "trajectory.type is unknown");
     }
 }
@@ -103,6 +159,26 @@ static void polygon(const nasmc_trajectory *t, int n, double time, double p[2], 
     p[0] = x + s * cos(h);
     p[1] = y + s * sin(h);
     *heading = h;
+}
+
+/* Phase of the identification path at time: the rate rises as the
+ * smoothstep 3x^2 - 2x^3 of x = time / ramp, whose integral is
+ * ramp (x^3 - x^4 / 2), then stays at w. */
+static void identification(const nasmc_trajectory *t, double time, double p[2], double *heading)
+{
+    const double h = IDENT_AMPLITUDE * t->size;
+    const double w = nasmc_identification_phase_rate(t);
+    const double ramp = nasmc_identification_ramp_time(t);
+    double phase;
+    if (time <= 0.0) phase = 0.0;
+    else if (time < ramp) {
+        const double x = time / ramp;
+        phase = w * ramp * (x * x * x - 0.5 * x * x * x * x);
+    } else phase = w * (time - 0.5 * ramp);
+    p[0] = t->center[0] + h * sin(3.0 * phase);
+    p[1] = t->center[1] + h * sin(2.0 * phase);
+    /* the path's direction, defined at rest too (the speed never vanishes) */
+    *heading = atan2(2.0 * cos(2.0 * phase), 3.0 * cos(3.0 * phase));
 }
 
 static void evaluate(const nasmc_trajectory *t, double time, double p[2], double *heading)
@@ -156,6 +232,7 @@ static void evaluate(const nasmc_trajectory *t, double time, double p[2], double
         }
         return;
     }
+    case NASMC_TRAJ_IDENTIFICATION: identification(t, time, p, heading); return;
     default:
         p[0] = p[1] = 0.0;
         *heading = 0.0;

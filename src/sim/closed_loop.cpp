@@ -23,7 +23,7 @@ nasmc_settings settings_for_scenario(const Scenario& scenario, const std::string
 }
 
 Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings,
-                        StepObserver* observer) {
+                        StepObserver* observer, bool oracle_keeps_theta) {
   nasmc_plant plant;
   char message[160];
   if (nasmc_plant_init(&plant, &scenario.plant, message, sizeof(message)) != 0)
@@ -51,7 +51,7 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
     double ref_now[2];
     nasmc_trajectory_eval(&scenario.trajectory, time, ref_now);
 
-    if (settings.type == NASMC_ORACLE)
+    if (settings.type == NASMC_ORACLE && !oracle_keeps_theta)
       nasmc_controller_set_oracle_theta(&controller, &plant.theta_now, nullptr);
 
     nasmc_output out;

@@ -1,6 +1,7 @@
 // nasmc_sim: runs controllers on a scenario and prints their metrics.
 //   nasmc_sim --scenario FILE.yaml [--controller NAME|all] [--config FILE]
 //             [--csv OUT.csv] [--json] [--lcm [URL]] [--lcm-channel NAME]
+//             [--oracle-keeps-theta]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,13 +49,16 @@ const std::vector<Variant>& variants() {
 void usage(std::ostream& os) {
   os << "usage: nasmc_sim --scenario FILE.yaml [--controller NAME|all] [--config FILE]\n"
         "                 [--csv OUT.csv] [--json] [--lcm [URL]] [--lcm-channel NAME]\n"
+        "                 [--oracle-keeps-theta]\n"
         "  NAME:";
   for (const Variant& v : variants()) os << " " << v.label << ",";
   os << " or all\n"
         "  --config   controller settings (default: the package's config/nasmc.yaml)\n"
         "  --csv      every step of every controller run, one row per step\n"
         "  --json     one JSON object with the metrics instead of the table\n"
-        "  --lcm      publish telemetry (default URL udpm://239.255.76.67:7667?ttl=0)\n";
+        "  --lcm      publish telemetry (default URL udpm://239.255.76.67:7667?ttl=0)\n"
+        "  --oracle-keeps-theta  the oracle uses the settings' oracle.theta (an identified\n"
+        "             robot) instead of being told the plant's true theta at every step\n";
 }
 
 std::string json_number(double v) {
@@ -139,7 +143,7 @@ class LcmObserver : public nasmc::StepObserver {
 struct Options {
   std::string scenario_path, config_path, csv_path, controller = "all";
   std::string lcm_url, lcm_channel = "NASMC_TELEMETRY";
-  bool json = false, lcm = false;
+  bool json = false, lcm = false, oracle_keeps_theta = false;
 };
 
 // Fills `o` from the command line; returns -1 to go on, else the exit status.
@@ -159,6 +163,7 @@ int parse_options(int argc, char** argv, Options& o) {
     else if (arg == "--config") o.config_path = value("--config");
     else if (arg == "--csv") o.csv_path = value("--csv");
     else if (arg == "--json") o.json = true;
+    else if (arg == "--oracle-keeps-theta") o.oracle_keeps_theta = true;
     else if (arg == "--lcm") {
       o.lcm = true;
       if (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0) o.lcm_url = argv[++i];
@@ -267,7 +272,8 @@ void run(const Options& o, const std::vector<Variant>& chosen) {
     const nasmc_settings s = variant_settings(v, scenario, o.config_path);
     if (csv) csv->set_label(v.label);
     results.emplace_back(
-        v.label, nasmc::run_closed_loop(scenario, s, observers.empty() ? nullptr : &observers));
+        v.label, nasmc::run_closed_loop(scenario, s, observers.empty() ? nullptr : &observers,
+                                        o.oracle_keeps_theta));
   }
   if (o.json) print_json(scenario, results);
   else print_table(scenario, results);

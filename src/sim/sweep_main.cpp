@@ -78,6 +78,9 @@ std::string trajectory_json(const nasmc_trajectory& t) {
     case NASMC_TRAJ_LEMNISCATE:
       os << ", \"size\": " << num(t.size) << ", \"period\": " << num(t.period);
       break;
+    case NASMC_TRAJ_IDENTIFICATION:
+      os << ", \"size\": " << num(t.size) << ", \"speed\": " << num(t.speed);
+      break;
     default: os << ", \"points\": " << t.waypoint_count; break;
   }
   return os.str() + "}";
