@@ -219,6 +219,43 @@ TEST(Scenario, TrajectoryKeyOfAnotherTypeIsRefusedByName) {
   EXPECT_EQ(err_of_text("trajectory: {type: lemniscate, size: 1, period: 60, center: [0, 0]}"), "");
 }
 
+// The identification path's keys: read, refused on other types, the
+// others refused on it, checked against the robot's limits, written back.
+TEST(Scenario, IdentificationTrajectoryKeys) {
+  const auto err_of_text = [](const std::string& text) {
+    return error_of([&] { nasmc::parse_scenario(YAML::Load(text), "sc.yaml"); });
+  };
+  const nasmc::Scenario sc = nasmc::parse_scenario(
+      YAML::Load("trajectory: {type: identification, size: 3, center: [1, 2], speed: 0.4, "
+                 "accel: 0.25, turn_rate: 1.2, turn_accel: 1.5}"),
+      "sc.yaml");
+  EXPECT_EQ(sc.trajectory.type, NASMC_TRAJ_IDENTIFICATION);
+  EXPECT_EQ(sc.trajectory.size, 3.0);
+  EXPECT_EQ(sc.trajectory.center[1], 2.0);
+  EXPECT_EQ(sc.trajectory.speed, 0.4);
+  EXPECT_EQ(sc.trajectory.accel, 0.25);
+  EXPECT_EQ(sc.trajectory.turn_rate, 1.2);
+  EXPECT_EQ(sc.trajectory.turn_accel, 1.5);
+  const nasmc::Scenario back =
+      nasmc::parse_scenario(YAML::Load(nasmc::scenario_to_yaml(sc, "")), "written");
+  EXPECT_EQ(std::memcmp(&back.trajectory, &sc.trajectory, sizeof(sc.trajectory)), 0);
+  EXPECT_NE(err_of_text("trajectory: {type: identification, radius: 1}").find("trajectory.radius"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: pentagon, accel: 1}").find("trajectory.accel"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: identification, turn_accel: -1}")
+                .find("trajectory.turn_accel"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: identification, turn_rate: 3}").find("3 rad/s"),
+            std::string::npos);
+  EXPECT_NE(err_of_text("trajectory: {type: identification, speed: 2}").find("2 m/s"),
+            std::string::npos);
+  EXPECT_EQ(error_of([] {
+              nasmc::load_scenario(config_file("scenarios/identification/identification.yaml"));
+            }),
+            "");
+}
+
 TEST(Scenario, PathFasterThanTheLimitsIsRefusedWithValueAndLimit) {
   const auto err_of_text = [](const std::string& text) {
     return error_of([&] { nasmc::parse_scenario(YAML::Load(text), "sc.yaml"); });

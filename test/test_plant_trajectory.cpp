@@ -1,5 +1,6 @@
 // test_plant_trajectory.cpp - the simulated Pioneer (plant.h) and the
 // reference trajectories (trajectory.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -471,6 +472,135 @@ TEST(Trajectory, LemniscateOfGeronoFollowsItsFormula) {
     const double dx = kSize * w * std::cos(w * time);
     const double dy = kSize * w * std::cos(2 * w * time);
     EXPECT_NEAR(wrap(nasmc_trajectory_heading(&t, time) - std::atan2(dy, dx)), 0.0, 1e-6);
+  }
+}
+
+nasmc_trajectory identification_path() {
+  nasmc_trajectory t;
+  nasmc_trajectory_default(&t);
+  t.type = NASMC_TRAJ_IDENTIFICATION;
+  t.size = 2.0;
+  t.center[0] = 0.2;
+  t.center[1] = -1.0;
+  t.speed = 0.5;
+  t.accel = 0.3;
+  t.turn_rate = 1.745;
+  t.turn_accel = 1.745;
+  return t;
+}
+
+// Path speed, acceleration, heading rate and heading acceleration by
+// central differences, at every 10 ms over `duration` from `from`.
+struct PathPeaks {
+  double speed = 0, accel = 0, turn = 0, turn_accel = 0, min_speed = 1e9;
+  double max_abs_offset[2] = {0, 0};
+};
+
+PathPeaks path_peaks(const nasmc_trajectory& t, double from, double duration) {
+  PathPeaks peaks;
+  const double h = 1e-3;
+  for (double time = from; time < from + duration; time += 0.01) {
+    double p[5][2];
+    for (int j = 0; j < 5; ++j) nasmc_trajectory_eval(&t, time + (j - 2) * h, p[j]);
+    double v[3][2], a[2];
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 2; ++i) v[j][i] = (p[j + 2][i] - p[j][i]) / (2 * h);
+    for (int i = 0; i < 2; ++i) a[i] = (p[3][i] - 2 * p[2][i] + p[1][i]) / (h * h);
+    const double speed = std::hypot(v[1][0], v[1][1]);
+    double heading[3];
+    for (int j = 0; j < 3; ++j) heading[j] = std::atan2(v[j][1], v[j][0]);
+    const double turn = wrap(heading[2] - heading[0]) / (2 * h);
+    const double turn_accel =
+        (wrap(heading[2] - heading[1]) - wrap(heading[1] - heading[0])) / (h * h);
+    peaks.speed = std::max(peaks.speed, speed);
+    peaks.min_speed = std::min(peaks.min_speed, speed);
+    peaks.accel = std::max(peaks.accel, std::hypot(a[0], a[1]));
+    if (speed > 1e-3) {
+      peaks.turn = std::max(peaks.turn, std::fabs(turn));
+      peaks.turn_accel = std::max(peaks.turn_accel, std::fabs(turn_accel));
+    }
+    for (int i = 0; i < 2; ++i)
+      peaks.max_abs_offset[i] = std::max(peaks.max_abs_offset[i], std::fabs(p[2][i] - t.center[i]));
+  }
+  return peaks;
+}
+
+// It stays inside the square and within every limit it is given, from
+// rest at the centre through the start ramp and over two periods; the
+// limit that binds is reached to within 5 % (the rate is the largest
+// allowed, not just a safe one).
+TEST(Trajectory, IdentificationStaysInItsSquareAndLimits) {
+  nasmc_trajectory t = identification_path();
+  char msg[128];
+  ASSERT_EQ(nasmc_trajectory_validate(&t, msg, sizeof msg), 0) << msg;
+  double p[2];
+  nasmc_trajectory_eval(&t, 0.0, p);
+  EXPECT_NEAR(p[0], 0.2, kTight);
+  EXPECT_NEAR(p[1], -1.0, kTight);
+  const double w = nasmc_identification_phase_rate(&t);
+  const double ramp = nasmc_identification_ramp_time(&t);
+  ASSERT_GT(w, 0.0);
+  ASSERT_GT(ramp, 0.0);
+  const double period = 2 * kPi / w;
+  struct Case {
+    const char* what;
+    double nasmc_trajectory::*field;
+    double value;
+  };
+  for (const Case& c : {Case{"as given", &nasmc_trajectory::speed, 0.5},
+                        Case{"slow", &nasmc_trajectory::speed, 0.1},
+                        Case{"gentle turns", &nasmc_trajectory::turn_accel, 0.3},
+                        Case{"low accel", &nasmc_trajectory::accel, 0.05},
+                        Case{"slow turns", &nasmc_trajectory::turn_rate, 0.5}}) {
+    nasmc_trajectory u = identification_path();
+    u.*c.field = c.value;
+    const double wu = nasmc_identification_phase_rate(&u);
+    const double ramp_u = nasmc_identification_ramp_time(&u);
+    const PathPeaks start = path_peaks(u, 0.0, ramp_u + 1.0);
+    const PathPeaks steady = path_peaks(u, ramp_u, 2 * (2 * kPi / wu));
+    for (const PathPeaks& k : {start, steady}) {
+      EXPECT_LE(k.speed, u.speed * 1.001) << c.what;
+      EXPECT_LE(k.accel, u.accel * 1.001) << c.what;
+      EXPECT_LE(k.turn, u.turn_rate * 1.001) << c.what;
+      EXPECT_LE(k.turn_accel, u.turn_accel * 1.001) << c.what;
+      for (int i = 0; i < 2; ++i) EXPECT_LE(k.max_abs_offset[i], 0.4 * u.size + 1e-9) << c.what;
+    }
+    EXPECT_GT(steady.min_speed, 0.0) << c.what;
+    // one limit binds: the rate is as high as the limits allow
+    const double share =
+        std::max({steady.speed / u.speed, steady.accel / (0.8 * u.accel), steady.turn / u.turn_rate,
+                  steady.turn_accel / (0.8 * u.turn_accel)});
+    EXPECT_GT(share, 0.95) << c.what;
+    EXPECT_LE(share, 1.001) << c.what;
+  }
+  // the reference uses the square's 80 % in both axes
+  const PathPeaks steady = path_peaks(t, ramp, period);
+  EXPECT_GT(steady.max_abs_offset[0], 0.39 * t.size);
+  EXPECT_GT(steady.max_abs_offset[1], 0.39 * t.size);
+  // heading is the path's direction
+  for (double time : {1.0, ramp + 3.0, ramp + 17.5}) {
+    double a[2], b[2];
+    nasmc_trajectory_eval(&t, time - 1e-5, a);
+    nasmc_trajectory_eval(&t, time + 1e-5, b);
+    EXPECT_NEAR(wrap(nasmc_trajectory_heading(&t, time) - std::atan2(b[1] - a[1], b[0] - a[0])),
+                0.0, 1e-5);
+  }
+}
+
+TEST(Trajectory, IdentificationRefusesEachBadLimitByName) {
+  char msg[128];
+  for (const char* key : {"size", "speed", "accel", "turn_rate", "turn_accel"}) {
+    for (double bad : {0.0, -1.0, NAN}) {
+      nasmc_trajectory t = identification_path();
+      const std::string k = key;
+      if (k == "size") t.size = bad;
+      if (k == "speed") t.speed = bad;
+      if (k == "accel") t.accel = bad;
+      if (k == "turn_rate") t.turn_rate = bad;
+      if (k == "turn_accel") t.turn_accel = bad;
+      EXPECT_EQ(nasmc_trajectory_validate(&t, msg, sizeof msg), -1) << key;
+      EXPECT_NE(std::string(msg).find(std::string("trajectory.") + key), std::string::npos) << msg;
+    }
   }
 }
 

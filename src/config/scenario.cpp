@@ -273,8 +273,7 @@ std::string trajectory_speed_problem(const nasmc_trajectory& t, const double max
       if (above(t.speed, max_speed[0]))
         return "trajectory.speed " + short_number(t.speed) + " m/s is above " + lin_limit;
       if (above(t.turn_rate, max_speed[1]))
-        return "trajectory.turn_rate " + short_number(t.turn_rate) + " rad/s is above " +
-               ang_limit;
+        return "trajectory.turn_rate " + short_number(t.turn_rate) + " rad/s is above " + ang_limit;
       return "";
     case NASMC_TRAJ_WAYPOINTS:
       for (int i = 1; i < t.waypoint_count; ++i) {

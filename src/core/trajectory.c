@@ -7,9 +7,8 @@
 
 #define NASMC_PI 3.14159265358979323846
 
-static const char *const kTrajName[NASMC_TRAJ_TYPE_COUNT] = {"pentagon", "circle", "square",
-                                                             "lemniscate", "waypoints",
-                                                             "identification"};
+static const char *const kTrajName[NASMC_TRAJ_TYPE_COUNT] = {
+    "pentagon", "circle", "square", "lemniscate", "waypoints", "identification"};
 
 const char *nasmc_trajectory_type_name(nasmc_trajectory_type type)
 {
@@ -170,11 +169,13 @@ static void identification(const nasmc_trajectory *t, double time, double p[2], 
     const double w = nasmc_identification_phase_rate(t);
     const double ramp = nasmc_identification_ramp_time(t);
     double phase;
-    if (time <= 0.0) phase = 0.0;
+    if (time <= 0.0)
+        phase = 0.0;
     else if (time < ramp) {
         const double x = time / ramp;
         phase = w * ramp * (x * x * x - 0.5 * x * x * x * x);
-    } else phase = w * (time - 0.5 * ramp);
+    } else
+        phase = w * (time - 0.5 * ramp);
     p[0] = t->center[0] + h * sin(3.0 * phase);
     p[1] = t->center[1] + h * sin(2.0 * phase);
     /* the path's direction, defined at rest too (the speed never vanishes) */

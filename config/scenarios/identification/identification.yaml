@@ -8,11 +8,11 @@ description: >
 duration: 300.0
 sample_time: 0.1
 seed: 3
-initial_pose: [-0.2, 0.0, 0.0]
+initial_pose: [0.0, 0.0, 0.0]
 trajectory:
   type: identification
   size: 2.0          # side of the square the reference stays in [m]
-  center: [0.0, 0.0] # of the square [m]
+  center: [0.2, 0.0] # of the square [m]: where the control point starts
   speed: 0.5         # peak path speed [m/s]
   accel: 0.3         # peak path acceleration [m/s^2]
   turn_rate: 1.745   # peak heading rate [rad/s]
