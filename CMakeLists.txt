@@ -116,6 +116,8 @@ endif()
 # ROS node, simulated robot, rostests.
 if(NASMC_BUILD_NODE)
   include(${PROJECT_SOURCE_DIR}/cmake/node.cmake OPTIONAL)
+  # nasmc_identify and its rostest (it reads bags of the node's state).
+  include(${PROJECT_SOURCE_DIR}/cmake/identify.cmake)
 endif()
 
 # The Eigen transcription of the paper's equations (test/reference_eigen.cpp):

@@ -24,7 +24,8 @@ report_period: 0.0         # [s] wall period of the timing report (loop period, 
 
 # --- Reference -------------------------------------------------------------
 trajectory:                # same keys as a scenario's `trajectory:` (config/scenarios/*.yaml)
-  type: pentagon           # pentagon | circle | square | lemniscate | waypoints
+  type: pentagon           # pentagon | circle | square | lemniscate | waypoints | identification
+                           # (identification: also accel, turn_rate, turn_accel, center; config/identify.yaml)
   size: 2.0                # polygon side / lemniscate half-width [m]
   speed: 0.2               # path speed [m/s]
   start: [0.0, 0.0]        # polygon start [m]

@@ -6,7 +6,8 @@
   `turn_accel`), nasmc_identify records nasmc_node/state into `bag` for
   `duration` seconds, fits theta1..theta6 and writes the YAML snippet
   (plant.theta, oracle.theta, adaptive.theta_init, IMC pid gains) to `out`;
-  then the launch ends.
+  then the launch ends. To drive with it:
+    roslaunch nasmc nasmc.launch overrides:=$HOME/.ros/nasmc_identify.yaml
 
     roslaunch nasmc identify.launch                          # RosAria robot
     roslaunch nasmc identify.launch driver:=p2os size:=3
