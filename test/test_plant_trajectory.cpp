@@ -590,7 +590,7 @@ TEST(Trajectory, IdentificationStaysInItsSquareAndLimits) {
 TEST(Trajectory, IdentificationRefusesEachBadLimitByName) {
   char msg[128];
   for (const char* key : {"size", "speed", "accel", "turn_rate", "turn_accel"}) {
-    for (double bad : {0.0, -1.0, NAN}) {
+    for (double bad : {0.0, -1.0, std::nan("")}) {
       nasmc_trajectory t = identification_path();
       const std::string k = key;
       if (k == "size") t.size = bad;

@@ -189,6 +189,22 @@ def write_state_bag(path, u, x, topic='/nasmc_node/state'):
             bag.write(topic, msg, msg.header.stamp)
 
 
+def write_odometry_bag(path, u, x):
+    """A driver's view: odometry at each sample, the answer 10 ms later."""
+    from geometry_msgs.msg import Twist
+    from nav_msgs.msg import Odometry
+    with rosbag.Bag(path, 'w') as bag:
+        for k in range(len(u)):
+            odom = Odometry()
+            odom.header.stamp = rospy.Time.from_sec(100.0 + k * T0)
+            odom.twist.twist.linear.x, odom.twist.twist.angular.z = x[k]
+            bag.write('/RosAria/pose', odom, odom.header.stamp)
+            cmd = Twist()
+            cmd.linear.x, cmd.angular.z = u[k]
+            bag.write('/RosAria/cmd_vel', cmd,
+                      rospy.Time.from_sec(100.01 + k * T0))
+
+
 def write_lcm_log(path, u, x):
     telemetry_t = nasmc_telemetry_log.load_telemetry_type()
     with open(path, 'wb') as f:
@@ -321,6 +337,17 @@ class Identify(unittest.TestCase):
         rel = np.abs(np.array(doc['plant']['theta'][:2]) -
                      SYNTH_THETA[:2]) / SYNTH_THETA[:2]
         self.assertGreater(rel.max(), 0.05, doc['plant']['theta'])
+
+    def test_odometry_and_commands_bag(self):
+        u, x = synthetic_robot()
+        bag = os.path.join(self.dir, 'driver.bag')
+        write_odometry_bag(bag, u, x)
+        status, out, err = identify(bag, '--format', 'scenario')
+        self.assertEqual(status, 0, err)
+        doc, _, delay = parse_snippet(out)
+        self.assertEqual(delay, SYNTH_DELAY)
+        np.testing.assert_allclose(doc['plant']['theta'], SYNTH_THETA,
+                                   rtol=1e-5)
 
     def test_lcm_log(self):
         u, x = synthetic_robot()
