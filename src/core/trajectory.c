@@ -49,10 +49,11 @@ void nasmc_trajectory_default(nasmc_trajectory *t)
 #define IDENT_PEAK_ACCEL 9.6568
 #define IDENT_PEAK_TURN 10.3618
 #define IDENT_PEAK_TURN_ACCEL 69.076
-/* Steady peaks use this share of the acceleration limits; the start ramp
- * adds at most IDENT_RAMP_SHARE of each limit on top of what the share
- * leaves free (min over the ramp of (1 - 0.8 s^2) / s' is 0.37 for the
- * smoothstep s). */
+/* The steady peaks use 80 % of each acceleration limit. On the start ramp
+ * the phase rate is w s(x), s the smoothstep, so an acceleration is at most
+ * 0.8 s^2 of its limit plus (first-derivative peak) w s' / ramp; with ramp
+ * = peak w / (0.35 limit) the sum 0.8 s^2 + 0.35 s' stays below 1 (the
+ * least (1 - 0.8 s^2) / s' over the ramp is 0.37). */
 #define IDENT_STEADY_SHARE 0.8
 #define IDENT_RAMP_SHARE 0.35
 
