@@ -60,7 +60,8 @@ diagnostics:
 
 # --- Reference -------------------------------------------------------------
 trajectory:                # same keys as a scenario's `trajectory:` (config/scenarios/*.yaml)
-  type: pentagon           # pentagon | circle | square | lemniscate | waypoints
+  type: pentagon           # pentagon | circle | square | lemniscate | waypoints | identification
+                           # (identification: also accel, turn_rate, turn_accel, center; config/identify.yaml)
   size: 2.0                # polygon side / lemniscate half-width [m]
   speed: 0.2               # path speed [m/s]
   start: [0.0, 0.0]        # polygon start [m]
