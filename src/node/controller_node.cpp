@@ -1,5 +1,6 @@
 #include "controller_node.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -126,8 +127,13 @@ void ControllerNode::read_node_parameters() {
   pnh_.param("travelled_path_stride", travelled_path_stride_, 5);
   pnh_.param("travelled_path_max", travelled_path_max_, 4000);
   pnh_.param("report_period", report_period_, 0.0);
-  if (travelled_path_stride_ < 1 || travelled_path_max_ < 1)
-    throw std::invalid_argument("~travelled_path_stride and ~travelled_path_max must be >= 1");
+  if (travelled_path_stride_ < 1 || travelled_path_max_ < 1 || travelled_path_max_ > 1000000)
+    throw std::invalid_argument(
+        "~travelled_path_stride must be >= 1 and ~travelled_path_max in [1, 1000000]");
+  const std::size_t poses = static_cast<std::size_t>(travelled_path_max_);
+  travelled_ring_.assign(poses, geometry_msgs::PoseStamped());
+  travelled_.poses.assign(poses, geometry_msgs::PoseStamped());
+  travelled_next_ = travelled_count_ = 0;
   read_supervisor_parameters();
 }
 
@@ -979,15 +985,19 @@ void ControllerNode::record_travelled(const ros::Time& now, const double point[3
   pose.pose.position.y = point[1];
   pose.pose.orientation.z = std::sin(0.5 * point[2]);
   pose.pose.orientation.w = std::cos(0.5 * point[2]);
-  if (travelled_.poses.size() >= static_cast<std::size_t>(travelled_path_max_))
-    travelled_.poses.erase(travelled_.poses.begin());
-  travelled_.poses.push_back(pose);
+  travelled_ring_[travelled_next_] = pose;
+  travelled_next_ = (travelled_next_ + 1) % travelled_ring_.size();
+  travelled_count_ = std::min(travelled_count_ + 1, travelled_ring_.size());
 }
 
 void ControllerNode::on_path_timer(const ros::TimerEvent&) {
   if (travelled_pub_.getNumSubscribers() == 0) return;
   travelled_.header.stamp = ros::Time::now();
   travelled_.header.frame_id = frame_id_;
+  const std::size_t n = travelled_ring_.size();
+  travelled_.poses.resize(travelled_count_);
+  for (std::size_t i = 0; i < travelled_count_; ++i)
+    travelled_.poses[i] = travelled_ring_[(travelled_next_ + n - travelled_count_ + i) % n];
   travelled_pub_.publish(travelled_);
 }
 

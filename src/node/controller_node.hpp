@@ -217,6 +217,11 @@ class ControllerNode {
   ReferenceClock reference_clock_;  // tau: where r_ref is evaluated
   double last_step_stamp_ = -1;
   uint64_t guarded_commands_ = 0;
+  // The last travelled_path_max poses, a ring allocated (and touched) at
+  // start, copied in order into travelled_ (its capacity reserved then too)
+  // to publish: the node's memory does not grow as the path fills.
+  std::vector<geometry_msgs::PoseStamped> travelled_ring_;
+  std::size_t travelled_next_ = 0, travelled_count_ = 0;
   nav_msgs::Path travelled_;
 
   // Timing.

@@ -1,5 +1,7 @@
 // nasmc_node: NA-SMC trajectory tracking for a Pioneer through RosAria or
 // p2os. See controller_node.hpp and config/node.yaml.
+#include <malloc.h>
+
 #include <csignal>
 #include <exception>
 
@@ -17,6 +19,10 @@ int main(int argc, char** argv) {
   // Our own SIGINT/SIGTERM handling: the last command must be zero, so the
   // node publishes it before roscpp shuts the connections down.
   ros::init(argc, argv, "nasmc_node", ros::init_options::NoSigintHandler);
+  // Large short-lived blocks (the travelled path serialized, ~400 kB a
+  // second) go to mmap and back: glibc's rising threshold would take them
+  // from the heap instead, which then grows by fragments over hours.
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
