@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.10)
+cmake_minimum_required(VERSION 3.13)  # add_link_options, target_link_options
 project(nasmc C CXX)
 
 set(CMAKE_C_STANDARD 99)
@@ -25,19 +25,49 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LCM REQUIRED lcm)
+# catkin_package() exports the libraries of its DEPENDS into nasmcConfig.cmake
+# as they are: pkg-config and yaml-cpp's config give bare names or a target,
+# which a dependent package could not resolve. Full paths instead.
+pkg_check_modules(PC_LCM REQUIRED IMPORTED_TARGET lcm)
+find_path(LCM_INCLUDE_DIR lcm/lcm.h HINTS ${PC_LCM_INCLUDE_DIRS})
+find_library(LCM_LIBRARY NAMES lcm HINTS ${PC_LCM_LIBRARY_DIRS})
+if(NOT LCM_INCLUDE_DIR OR NOT LCM_LIBRARY)
+  message(FATAL_ERROR "lcm/lcm.h or liblcm not found: install liblcm-dev")
+endif()
+set(LCM_INCLUDE_DIRS ${LCM_INCLUDE_DIR})
+set(LCM_LIBRARIES ${LCM_LIBRARY})
+find_library(YAML_CPP_LIBRARY NAMES yaml-cpp HINTS ${YAML_CPP_CMAKE_DIR}/../..)
+if(NOT YAML_CPP_LIBRARY)
+  message(FATAL_ERROR "libyaml-cpp not found: install libyaml-cpp-dev")
+endif()
+set(yaml-cpp_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
+set(yaml-cpp_LIBRARIES ${YAML_CPP_LIBRARY})
 
 # ROS interfaces (messages, services, dynamic_reconfigure): before catkin_package.
 if(NASMC_BUILD_NODE)
   include(${PROJECT_SOURCE_DIR}/cmake/ros_interfaces.cmake OPTIONAL)
 endif()
 
+# Every library behind a header of include/nasmc: controller.h and the rest of
+# the C API (nasmc_core), config.hpp (nasmc_config, yaml-cpp), closed_loop.hpp
+# (nasmc_simlib), sweep.hpp (nasmc_sweeplib), telemetry.hpp (nasmc_telemetry,
+# LCM).
+set(NASMC_EXPORTED_LIBRARIES nasmc_core nasmc_config nasmc_simlib nasmc_sweeplib)
+if(NASMC_BUILD_TELEMETRY)
+  list(APPEND NASMC_EXPORTED_LIBRARIES nasmc_telemetry)
+endif()
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES nasmc_core nasmc_config
+  LIBRARIES ${NASMC_EXPORTED_LIBRARIES}
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs
-                 rosgraph_msgs std_srvs message_runtime dynamic_reconfigure tf2_ros)
+                 rosgraph_msgs std_srvs message_runtime dynamic_reconfigure tf2_ros
+  DEPENDS yaml-cpp LCM)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+endif()
 
 # ---------------------------------------------------------------------------
 # C real-time core: C99, no ROS, no clock, no I/O, no allocation.
@@ -76,8 +106,15 @@ add_library(nasmc_config
   src/config/scenario.cpp)
 target_include_directories(nasmc_config PUBLIC include ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(nasmc_config nasmc_core yaml-cpp)
+# The config folder: the source tree's for the devel space; an installed
+# library finds share/nasmc/config from its own location (installed_config_dir).
 target_compile_definitions(nasmc_config PUBLIC
   NASMC_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+file(RELATIVE_PATH NASMC_CONFIG_FROM_LIB_DIR /${CATKIN_PACKAGE_LIB_DESTINATION}
+  /${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
+target_compile_definitions(nasmc_config PRIVATE
+  NASMC_CONFIG_FROM_LIB_DIR="${NASMC_CONFIG_FROM_LIB_DIR}")
+target_link_libraries(nasmc_config ${CMAKE_DL_LIBS})
 
 # Closed-loop simulator.
 add_library(nasmc_simlib src/sim/closed_loop.cpp src/sim/metrics.cpp)
@@ -90,7 +127,6 @@ set_target_properties(nasmc_sim PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Sweep of random scenarios, every controller in one process (bench/sweep).
-find_package(Threads REQUIRED)
 add_library(nasmc_sweeplib src/sim/sweep.cpp)
 target_link_libraries(nasmc_sweeplib nasmc_simlib)
 add_executable(nasmc_sweep src/sim/sweep_main.cpp)
@@ -104,6 +140,12 @@ install(TARGETS nasmc_core nasmc_config nasmc_simlib nasmc_sweeplib
 install(TARGETS nasmc_sim nasmc_sweep RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/nasmc/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch urdf cfg DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Every program the package runs or offers at run time is installed (here and
+# in cmake/*.cmake). The other executables of scripts/ and bench/ are
+# developer tools that work on the source tree (build, format, fuzz, install
+# the build's dependencies, benchmark into bench/results): they have no
+# meaning in an install space, which catkin_lint cannot tell.
+#catkin_lint: ignore uninstalled_script
 
 # LCM telemetry (types, publisher thread, tools).
 if(NASMC_BUILD_TELEMETRY)
@@ -136,6 +178,9 @@ endif()
 # libFuzzer harnesses (clang only); scripts/fuzz builds them on its own.
 option(NASMC_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only)" OFF)
 if(NASMC_FUZZ)
+  # A developer build with clang's sanitizers, never installed: catkin_lint
+  # would ask to install the harnesses.
+  #catkin_lint: skip
   include(${PROJECT_SOURCE_DIR}/cmake/fuzz.cmake OPTIONAL)
 endif()
 

@@ -35,6 +35,8 @@
   <exec_depend>rviz</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosgraph</test_depend>
   <test_depend>python3-dynamic-reconfigure</test_depend>
   <test_depend>gtest</test_depend>
 </package>

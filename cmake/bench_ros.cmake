@@ -14,3 +14,6 @@ target_include_directories(nasmc_bench_latency_relay PRIVATE
   ${catkin_INCLUDE_DIRS})
 target_link_libraries(nasmc_bench_latency_relay ${catkin_LIBRARIES})
 target_compile_options(nasmc_bench_latency_relay PRIVATE -Wall -Wextra -Wshadow)
+# Installed like the other benchmarks (cmake/bench.cmake).
+install(TARGETS nasmc_bench_latency_probe nasmc_bench_latency_relay
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -17,9 +17,13 @@ add_library(nasmc_node_support
   src/node/gain_reconfigure.cpp
   src/node/drive_limits.cpp
   src/node/reference_clock.cpp)
-target_include_directories(nasmc_node_support PUBLIC
-  src/node include ${catkin_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
-  ${YAML_CPP_INCLUDE_DIR})
+# Its headers include ROS and urdfdom headers: each user adds those include
+# directories itself (an exported external path would be fixed in the target).
+set(NASMC_NODE_SUPPORT_DEP_INCLUDE_DIRS ${catkin_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_include_directories(nasmc_node_support PUBLIC src/node include)
+target_include_directories(nasmc_node_support PRIVATE
+  ${NASMC_NODE_SUPPORT_DEP_INCLUDE_DIRS})
 target_link_libraries(nasmc_node_support nasmc_config nasmc_core
   ${urdfdom_LIBRARIES} ${catkin_LIBRARIES} yaml-cpp)
 # gain_reconfigure.cpp includes the generated NasmcGainsConfig.h.
@@ -30,7 +34,7 @@ add_executable(nasmc_node
   src/node/nasmc_node_main.cpp
   src/node/controller_node.cpp
   src/node/ros_settings.cpp)
-target_include_directories(nasmc_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(nasmc_node PRIVATE ${NASMC_NODE_SUPPORT_DEP_INCLUDE_DIRS})
 target_link_libraries(nasmc_node nasmc_node_support nasmc_config
   ${catkin_LIBRARIES})
 target_compile_options(nasmc_node PRIVATE ${NASMC_NODE_WARNINGS})
@@ -44,7 +48,8 @@ endif()
 add_executable(pioneer_sim_node
   src/node/pioneer_sim_main.cpp
   src/node/pioneer_sim.cpp)
-target_include_directories(pioneer_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(pioneer_sim_node PRIVATE
+  ${NASMC_NODE_SUPPORT_DEP_INCLUDE_DIRS})
 target_link_libraries(pioneer_sim_node nasmc_node_support nasmc_config
   nasmc_core ${catkin_LIBRARIES})
 target_compile_options(pioneer_sim_node PRIVATE ${NASMC_NODE_WARNINGS})
@@ -58,11 +63,10 @@ install(TARGETS nasmc_node pioneer_sim_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # AMRISim headless, for launch/amrisim.launch.
-install(PROGRAMS scripts/nasmc-amrisim DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/nasmc-amrisim
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
-
   catkin_add_gtest(test_node_support
     test/ros/test_odometry_input.cpp
     test/ros/test_odometry_reset.cpp
@@ -76,6 +80,8 @@ if(CATKIN_ENABLE_TESTING)
     test/ros/test_sim_firmware.cpp
     test/ros/node_support_main.cpp)
   target_link_libraries(test_node_support nasmc_node_support)
+  target_include_directories(test_node_support PRIVATE
+    ${NASMC_NODE_SUPPORT_DEP_INCLUDE_DIRS})
   target_compile_definitions(test_node_support PRIVATE
     NASMC_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
 

@@ -1,20 +1,24 @@
 # LCM telemetry: message types generated from lcmtypes/*.lcm at build time
 # (C for the node and the simulator, a Java jar for lcm-spy, Python for the
 # tools), the publishing library, the soak and counting tools, and tests.
-# Nothing generated is committed: it all lands in the build and devel trees.
+# Nothing generated is committed: it is generated in the build tree, copied
+# into the devel space (where nasmc-spy, nasmc-plot and the tests find the
+# jar and the Python types) and installed from the build tree.
 # Included by the top-level CMakeLists.txt after the core targets and after
-# pkg_check_modules(LCM lcm).
+# LCM_INCLUDE_DIRS, LCM_LIBRARIES and Threads are found.
 
 find_program(LCM_GEN_EXECUTABLE lcm-gen)
 if(NOT LCM_GEN_EXECUTABLE)
   message(FATAL_ERROR "lcm-gen not found: install liblcm-bin")
 endif()
-find_package(Threads REQUIRED)
 
 file(GLOB NASMC_LCM_TYPES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcmtypes/*.lcm)
 set(NASMC_LCM_C_DIR ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/c)
 set(NASMC_LCM_JAVA_SRC_DIR ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/java)
 set(NASMC_LCM_JAVA_CLASS_DIR ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/classes)
+set(NASMC_LCM_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/python)
+set(NASMC_LCM_JAR_BUILT ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/nasmc_lcmtypes.jar)
+# The devel-space copies.
 set(NASMC_LCM_SHARE_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION})
 set(NASMC_LCM_PYTHON_DIR ${NASMC_LCM_SHARE_DIR}/lcmtypes/python)
 set(NASMC_LCM_JAR ${NASMC_LCM_SHARE_DIR}/java/nasmc_lcmtypes.jar)
@@ -25,13 +29,15 @@ set(NASMC_LCM_JAVA_CLASSPATH /usr/share/java/lcm.jar)
 set(NASMC_LCM_C_SOURCES)
 set(NASMC_LCM_C_HEADERS)
 set(NASMC_LCM_JAVA_SOURCES)
-set(NASMC_LCM_PYTHON_SOURCES ${NASMC_LCM_PYTHON_DIR}/nasmc/__init__.py)
+set(NASMC_LCM_PYTHON_SOURCES ${NASMC_LCM_PYTHON_BUILD_DIR}/nasmc/__init__.py)
+set(NASMC_LCM_PYTHON_COPIES ${NASMC_LCM_PYTHON_DIR}/nasmc/__init__.py)
 foreach(lcm_file ${NASMC_LCM_TYPES})
   get_filename_component(type_name ${lcm_file} NAME_WE)
   list(APPEND NASMC_LCM_C_SOURCES ${NASMC_LCM_C_DIR}/nasmc_${type_name}.c)
   list(APPEND NASMC_LCM_C_HEADERS ${NASMC_LCM_C_DIR}/nasmc_${type_name}.h)
   list(APPEND NASMC_LCM_JAVA_SOURCES ${NASMC_LCM_JAVA_SRC_DIR}/nasmc/${type_name}.java)
-  list(APPEND NASMC_LCM_PYTHON_SOURCES ${NASMC_LCM_PYTHON_DIR}/nasmc/${type_name}.py)
+  list(APPEND NASMC_LCM_PYTHON_SOURCES ${NASMC_LCM_PYTHON_BUILD_DIR}/nasmc/${type_name}.py)
+  list(APPEND NASMC_LCM_PYTHON_COPIES ${NASMC_LCM_PYTHON_DIR}/nasmc/${type_name}.py)
 endforeach()
 
 add_custom_command(
@@ -44,20 +50,23 @@ add_custom_command(
   VERBATIM)
 
 add_custom_command(
-  OUTPUT ${NASMC_LCM_PYTHON_SOURCES}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${NASMC_LCM_PYTHON_DIR}
-  COMMAND ${LCM_GEN_EXECUTABLE} --python --ppath ${NASMC_LCM_PYTHON_DIR}
+  OUTPUT ${NASMC_LCM_PYTHON_SOURCES} ${NASMC_LCM_PYTHON_COPIES}
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${NASMC_LCM_PYTHON_BUILD_DIR}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${NASMC_LCM_PYTHON_BUILD_DIR}
+  COMMAND ${LCM_GEN_EXECUTABLE} --python --ppath ${NASMC_LCM_PYTHON_BUILD_DIR}
           ${NASMC_LCM_TYPES}
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${NASMC_LCM_PYTHON_BUILD_DIR}
+          ${NASMC_LCM_PYTHON_DIR}
   DEPENDS ${NASMC_LCM_TYPES}
   COMMENT "lcm-gen: Python telemetry types"
   VERBATIM)
-add_custom_target(nasmc_lcmtypes_python ALL DEPENDS ${NASMC_LCM_PYTHON_SOURCES})
+add_custom_target(nasmc_lcmtypes_python ALL DEPENDS ${NASMC_LCM_PYTHON_COPIES})
 
 find_package(Java COMPONENTS Development)
 if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE
    AND EXISTS ${NASMC_LCM_JAVA_CLASSPATH})
   add_custom_command(
-    OUTPUT ${NASMC_LCM_JAR}
+    OUTPUT ${NASMC_LCM_JAR_BUILT} ${NASMC_LCM_JAR}
     COMMAND ${CMAKE_COMMAND} -E remove_directory ${NASMC_LCM_JAVA_SRC_DIR}
     COMMAND ${CMAKE_COMMAND} -E remove_directory ${NASMC_LCM_JAVA_CLASS_DIR}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${NASMC_LCM_JAVA_SRC_DIR}
@@ -69,13 +78,14 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE
     COMMAND ${Java_JAVAC_EXECUTABLE} --release 8 -nowarn -encoding UTF-8
             -cp ${NASMC_LCM_JAVA_CLASSPATH} -d ${NASMC_LCM_JAVA_CLASS_DIR}
             ${NASMC_LCM_JAVA_SOURCES}
-    COMMAND ${Java_JAR_EXECUTABLE} cf ${NASMC_LCM_JAR}
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${NASMC_LCM_JAR_BUILT}
             -C ${NASMC_LCM_JAVA_CLASS_DIR} .
+    COMMAND ${CMAKE_COMMAND} -E copy ${NASMC_LCM_JAR_BUILT} ${NASMC_LCM_JAR}
     DEPENDS ${NASMC_LCM_TYPES}
     COMMENT "lcm-gen + javac: ${NASMC_LCM_JAR}"
     VERBATIM)
   add_custom_target(nasmc_lcmtypes_java ALL DEPENDS ${NASMC_LCM_JAR})
-  install(FILES ${NASMC_LCM_JAR}
+  install(FILES ${NASMC_LCM_JAR_BUILT}
     DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/java)
 else()
   message(WARNING "javac, jar or ${NASMC_LCM_JAVA_CLASSPATH} missing: no "
@@ -89,9 +99,16 @@ add_library(nasmc_telemetry
   ${NASMC_LCM_C_SOURCES}
   src/telemetry/telemetry_message.cpp
   src/telemetry/telemetry_publisher.cpp)
-target_include_directories(nasmc_telemetry PUBLIC include ${NASMC_LCM_C_DIR}
-  ${LCM_INCLUDE_DIRS})
-target_link_libraries(nasmc_telemetry ${LCM_LIBRARIES} Threads::Threads)
+target_include_directories(nasmc_telemetry PUBLIC include)
+# lcm-gen creates this folder at build time, for the package's own targets:
+# catkin_lint knows generated files but not their folders, and takes every
+# non-source PUBLIC path for an exported one. No target is exported
+# (catkin exports include/, where these headers are installed).
+#catkin_lint: ignore_once missing_directory external_interface_path
+target_include_directories(nasmc_telemetry PUBLIC ${NASMC_LCM_C_DIR})
+# LCM's include directory reaches the users of the generated headers
+# through its imported target.
+target_link_libraries(nasmc_telemetry PkgConfig::PC_LCM Threads::Threads)
 target_compile_options(nasmc_telemetry PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow>)
 
@@ -112,9 +129,11 @@ install(FILES ${NASMC_LCM_C_HEADERS}
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES ${NASMC_LCM_TYPES}
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcmtypes)
-install(DIRECTORY ${NASMC_LCM_PYTHON_DIR}/
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcmtypes/python)
-install(PROGRAMS scripts/nasmc-plot scripts/nasmc-spy scripts/nasmc-lcm-logger
+install(FILES ${NASMC_LCM_PYTHON_SOURCES}
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcmtypes/python/nasmc)
+catkin_install_python(PROGRAMS scripts/nasmc-plot
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/nasmc-spy scripts/nasmc-lcm-logger
   scripts/nasmc-telemetry-soak
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # nasmc-plot imports it from its own directory.
@@ -126,11 +145,10 @@ if(CATKIN_ENABLE_TESTING)
     test/telemetry/test_spsc_queue.cpp
     test/telemetry/test_telemetry_publisher.cpp
     test/telemetry/test_telemetry_closed_loop.cpp)
-  target_include_directories(test_telemetry PRIVATE src/telemetry test/telemetry)
+  target_include_directories(test_telemetry PRIVATE src/telemetry)
   target_link_libraries(test_telemetry nasmc_telemetry nasmc_core gtest_main)
 
   catkin_add_gtest(test_telemetry_tools test/telemetry/test_telemetry_tools.cpp)
-  target_include_directories(test_telemetry_tools PRIVATE test/telemetry)
   target_link_libraries(test_telemetry_tools nasmc_telemetry nasmc_core gtest_main)
   target_compile_definitions(test_telemetry_tools PRIVATE
     NASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -138,11 +156,9 @@ if(CATKIN_ENABLE_TESTING)
     NASMC_LCM_PYTHON_DIR="${NASMC_LCM_PYTHON_DIR}"
     NASMC_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_telemetry_tools_work")
   # launch/telemetry.launch under rostest: lcm-logger into a dated file.
-  find_package(rostest REQUIRED)
   add_rostest_gtest(test_telemetry_logging
     test/telemetry/telemetry_logging.test
     test/telemetry/test_telemetry_logging.cpp)
-  target_include_directories(test_telemetry_logging PRIVATE test/telemetry)
   target_link_libraries(test_telemetry_logging nasmc_telemetry nasmc_core)
 
   if(TARGET nasmc_sim)

@@ -67,7 +67,9 @@ std::string yaml_word(const YAML::Node& node, const std::string& key, const std:
 // theta of an identified robot by its nasmc_robot_name; nullptr if unknown.
 const nasmc_theta* theta_by_robot_name(const std::string& name);
 
-// The package's config directory (source tree), for default paths.
+// The package's config directory, for default paths: $NASMC_CONFIG_DIR when
+// set and not empty; else share/nasmc/config of the install space the
+// library was loaded from; else the source tree's config/ (devel space).
 std::string default_config_dir();
 
 // A simulation scenario (config/scenarios/*.yaml).

@@ -1,5 +1,9 @@
 // Controller settings by key: one table serves YAML files, rosparam and
 // dynamic_reconfigure, so every source validates the same way.
+#include <dlfcn.h>
+#include <limits.h>
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -442,9 +446,37 @@ nasmc_settings load_controller_settings(const std::string& path) {
   return s;
 }
 
+namespace {
+
+// The config folder of an installed package: found from where this library
+// was loaded (<prefix>/lib -> <prefix>/share/nasmc/config), so that an
+// install space, moved or not, uses its own copy. Empty in the devel space,
+// which has no such folder.
+std::string installed_config_dir() {
+#ifdef NASMC_CONFIG_FROM_LIB_DIR
+  static const char in_this_library = 0;
+  Dl_info info;
+  if (dladdr(&in_this_library, &info) == 0 || !info.dli_fname) return "";
+  const std::string library = info.dli_fname;
+  const std::string::size_type slash = library.rfind('/');
+  if (slash == std::string::npos) return "";
+  const std::string dir = library.substr(0, slash + 1) + NASMC_CONFIG_FROM_LIB_DIR;
+  char canonical[PATH_MAX];
+  struct stat st;
+  if (realpath(dir.c_str(), canonical) != nullptr &&
+      stat((std::string(canonical) + "/nasmc.yaml").c_str(), &st) == 0 && S_ISREG(st.st_mode))
+    return canonical;
+#endif
+  return "";
+}
+
+}  // namespace
+
 std::string default_config_dir() {
   const char* env = std::getenv("NASMC_CONFIG_DIR");
   if (env && *env) return env;
+  const std::string installed = installed_config_dir();
+  if (!installed.empty()) return installed;
   return NASMC_CONFIG_DIR;
 }
 

@@ -51,7 +51,9 @@ void usage(std::ostream& os) {
         "  NAME:";
   for (const Variant& v : variants()) os << " " << v.label << ",";
   os << " or all\n"
-        "  --config   controller settings (default: the package's config/nasmc.yaml)\n"
+        "  --config   controller settings (default: "
+     << nasmc::default_config_dir()
+     << "/nasmc.yaml)\n"
         "  --csv      every step of every controller run, one row per step\n"
         "  --json     one JSON object with the metrics instead of the table\n"
         "  --lcm      publish telemetry (default URL udpm://239.255.76.67:7667?ttl=0)\n";
