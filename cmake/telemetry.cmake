@@ -5,7 +5,7 @@
 # into the devel space (where nasmc-spy, nasmc-plot and the tests find the
 # jar and the Python types) and installed from the build tree.
 # Included by the top-level CMakeLists.txt after the core targets and after
-# LCM_INCLUDE_DIRS, LCM_LIBRARIES and Threads are found.
+# PkgConfig::PC_LCM and Threads are found.
 
 find_program(LCM_GEN_EXECUTABLE lcm-gen)
 if(NOT LCM_GEN_EXECUTABLE)

@@ -2,7 +2,9 @@
 # nasmc's install space, used the way another package and a user would use
 # it, with nothing of the devel space or the source tree in the environment:
 #  1. `catkin_make install` of the built workspace ($NASMC_WS, into its
-#     install prefix, $NASMC_WS/install, emptied first);
+#     install prefix, $NASMC_WS/install, emptied first and removed at the
+#     end: the workspace lies inside the package, where rosrun looks too,
+#     and would then find two copies of each program);
 #  2. a scratch workspace with test/install/nasmc_install_check, which finds
 #     nasmc with find_package(catkin REQUIRED COMPONENTS nasmc), links
 #     ${catkin_LIBRARIES} and steps the NA-SMC on a scenario of the
@@ -47,6 +49,7 @@ if [ "$prefix" != "$NASMC_WS/install" ]; then
 fi
 rm -rf "$prefix" "$work"
 mkdir -p "$work"
+trap 'rm -rf "$prefix"' EXIT
 
 # 1. The install space.
 if (
@@ -164,14 +167,14 @@ stop_launch() {
   done
   kill -KILL -- "-$launch_pid" 2>/dev/null || true
 }
-trap stop_launch EXIT
+trap 'stop_launch; rm -rf "$prefix"' EXIT
 # Within 60 s of wall time: the reference clock at 30 s of simulated time
 # takes 3 s at 10x; the rest is roslaunch starting.
 checks=$(in_install_space timeout 90 /usr/bin/python3 "$here/check_sim_launch.py" \
   --prefix "$prefix" --from 10 --until 30 --bound 0.05 --wall-timeout 60 2>&1)
 checks_status=$?
 stop_launch
-trap - EXIT
+trap 'rm -rf "$prefix"' EXIT
 checks_failed=$failed
 while IFS= read -r line; do
   case "$line" in
