@@ -45,6 +45,21 @@ endif()
 set(yaml-cpp_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
 set(yaml-cpp_LIBRARIES ${YAML_CPP_LIBRARY})
 
+# The Python programs of scripts/ are installed with catkin_install_python to
+# an absolute destination, and then this is called for each. The workspace
+# .ws lies inside the package, where rosrun of the devel space looks for
+# programs too: it must find only scripts/NAME there. catkin makes no
+# devel-space relay for an absolute destination; its copy for the install
+# space, in the build tree, is made not executable here (install(PROGRAMS)
+# sets the installed file's mode).
+function(nasmc_python_program_installed script)
+  get_filename_component(name ${script} NAME)
+  set(copy ${CMAKE_CURRENT_BINARY_DIR}/catkin_generated/installspace/${name})
+  if(EXISTS ${copy})
+    execute_process(COMMAND chmod a-x ${copy})
+  endif()
+endfunction()
+
 # ROS interfaces (messages, services, dynamic_reconfigure): before catkin_package.
 if(NASMC_BUILD_NODE)
   include(${PROJECT_SOURCE_DIR}/cmake/ros_interfaces.cmake OPTIONAL)

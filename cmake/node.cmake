@@ -64,7 +64,8 @@ install(TARGETS nasmc_node pioneer_sim_node
 install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # AMRISim headless, for launch/amrisim.launch.
 catkin_install_python(PROGRAMS scripts/nasmc-amrisim
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  DESTINATION ${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+nasmc_python_program_installed(scripts/nasmc-amrisim)  # see CMakeLists.txt
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_node_support

@@ -132,7 +132,8 @@ install(FILES ${NASMC_LCM_TYPES}
 install(FILES ${NASMC_LCM_PYTHON_SOURCES}
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/lcmtypes/python/nasmc)
 catkin_install_python(PROGRAMS scripts/nasmc-plot
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  DESTINATION ${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+nasmc_python_program_installed(scripts/nasmc-plot)  # see CMakeLists.txt
 install(PROGRAMS scripts/nasmc-spy scripts/nasmc-lcm-logger
   scripts/nasmc-telemetry-soak
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -143,13 +143,24 @@ if in_install_space "$sim" --help 2>&1 |
 else
   fail "nasmc_sim: its default config is not the installed one: $(in_install_space "$sim" --help 2>&1 | grep -e --config)"
 fi
-if out=$(in_install_space rosrun nasmc nasmc_sim --controller nasmc \
+if out=$(in_install_space rosrun nasmc nasmc_sim --controller nasmc --csv "$work/sim.csv" \
   --scenario "$prefix/share/nasmc/config/scenarios/pentagon_nominal.yaml" 2>&1) &&
    grep -q '^nasmc ' <<<"$out"; then
   ok "nasmc_sim: rosrun nasmc nasmc_sim ran: $(grep '^nasmc ' <<<"$out" | tr -s ' ')"
 else
   fail "nasmc_sim: rosrun nasmc nasmc_sim failed:"
   sed 's/^/  /' <<<"$out"
+fi
+
+# The Python tools, with the module and the LCM types installed beside
+# them: nasmc-plot reads the simulator's CSV.
+if in_install_space rosrun nasmc nasmc-plot --no-png --dump "$work/plot_dump.tsv" \
+     "$work/sim.csv" >"$work/plot.log" 2>&1 &&
+   [ "$(wc -l <"$work/plot_dump.tsv")" -gt 1000 ] &&
+   in_install_space rosrun nasmc nasmc-amrisim --help >/dev/null 2>&1; then
+  ok "scripts: nasmc-plot read $(($(wc -l <"$work/plot_dump.tsv") - 1)) rows of nasmc_sim's CSV; nasmc-amrisim starts"
+else
+  fail "scripts: nasmc-plot or nasmc-amrisim from the install space (see $work/plot.log)"
 fi
 
 # 4. sim.launch from the install space, with its own master on a free port.
