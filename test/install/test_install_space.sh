@@ -9,13 +9,14 @@
 #     nasmc with find_package(catkin REQUIRED COMPONENTS nasmc), links
 #     ${catkin_LIBRARIES} and steps the NA-SMC on a scenario of the
 #     installed config; NASMC_CONFIG_DIR still overrides that folder;
-#  3. the installed nasmc_sim's default config is the installed one;
+#  3. the installed nasmc_sim's default config is the installed one, it runs
+#     through rosrun, and the installed nasmc-plot reads its CSV;
 #  4. `roslaunch nasmc sim.launch fast:=true` from the install space: the
 #     nodes run from the install prefix and the controller tracks
 #     (test/install/check_sim_launch.py).
 # Prints "ok CHECK ..." or "FAIL CHECK: why" for each check, then
 # "install space: N passed, N failed"; exits 0 only when all passed.
-# Usage: test/install/test_install_space.sh   (after nasmc_build; ~1 min)
+# Usage: test/install/test_install_space.sh   (after nasmc_build; about 30 s)
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 source "$here/../../scripts/common.sh"
@@ -44,7 +45,7 @@ fi
 prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:[A-Z]*=//p' "$NASMC_WS/build/CMakeCache.txt")
 # The prefix is emptied below: only the workspace's own.
 if [ "$prefix" != "$NASMC_WS/install" ]; then
-  fail "install: the workspace installs into '$prefix', not $NASMC_WS/install"
+  fail "install: the workspace installs into '$prefix', not $NASMC_WS/install (nasmc_build configures the default again)"
   finish
 fi
 rm -rf "$prefix" "$work"
