@@ -7,4 +7,7 @@ nasmc_python_program_installed(scripts/nasmc_identify)  # see CMakeLists.txt
 
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/identify/identify.test DEPENDENCIES nasmc_sim)
+  # identify.launch sim:=true as a user runs it, on its own master.
+  add_rostest(test/identify/identify_launch.test DEPENDENCIES nasmc_node
+    pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
 endif()

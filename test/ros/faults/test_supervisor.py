@@ -8,7 +8,11 @@
    SUPERVISOR_POSITION_ERROR, an ERROR on /rosout) and sends only zero until
    ~start, which with the wheel free brings the robot back onto the path.
 2. The robot pushed sideways off the path at 0.5 m/s: stopped likewise.
-3. After ~stop, the robot pushed forwards at 0.3 m/s (its encoders turn):
+3. The robot moved 0.6 m sideways at once (~fault/pose_jump; its odometry
+   jumps too): the odometry jump check (~on_odometry_reset stop) stops it
+   on the next sample (FAULT_POSE_JUMP), zero commands until ~start, and
+   after ~start it tracks on from the re-anchored frame.
+4. After ~stop, the robot pushed forwards at 0.3 m/s (its encoders turn):
    "moving while commanded zero", SUPERVISOR_MOVING, within the braking
    allowance plus 1 s. The disturbed pentagon's speed bias (0.01 m/s per
    sample) makes this robot creep at about 0.1 m/s under a zero command,
@@ -22,7 +26,7 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import Pose2D, Twist
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -47,6 +51,7 @@ class Supervisor(unittest.TestCase):
                                     queue_size=5, latch=True)
         cls.push = rospy.Publisher('/RosAria/fault/push', Twist, queue_size=5,
                                    latch=True)
+        cls.jump = rospy.Publisher('/RosAria/fault/pose_jump', Pose2D, queue_size=5)
         cls.sim = faultlib.start_simulator('RosAria', {
             'scenario_file': SCENARIO, 'publish_clock': True,
             'real_time_factor': 10.0, 'wait_for_command': 1.0})
@@ -156,7 +161,23 @@ class Supervisor(unittest.TestCase):
         self.push.publish(Twist())
         self.recover('after the push')
 
-        # 3. Stopped, then pushed forwards: moving while commanded zero.
+        # 3. Moved at once: the odometry jump check stops it.
+        odom = self.rec.snapshot()[2][-1][1]
+        yaw = faultlib.yaw_of(odom)
+        self.assertTrue(faultlib.wait_for(lambda: self.jump.get_num_connections() > 0, 10))
+        jumped_at = self.now()
+        self.jump.publish(Pose2D(x=-0.6 * math.sin(yaw), y=0.6 * math.cos(yaw), theta=0.0))
+        stop = self.wait_state(lambda s: s.header.stamp.to_sec() > jumped_at and
+                               s.odometry_fault == s.FAULT_POSE_JUMP)
+        self.assertEqual(stop.MODE_IDLE, stop.mode)
+        self.assertLessEqual(stop.header.stamp.to_sec() - jumped_at, 3 * faultlib.T0)
+        self.wait_sim(2.0)
+        t_stop = stop.header.stamp.to_sec()
+        commands = [c for c in self.rec.snapshot()[0] if c[0] > t_stop + faultlib.T0]
+        self.assertEqual([], [c for c in commands if c[1] != 0 or c[2] != 0])
+        self.recover('after the pose jump')
+
+        # 4. Stopped, then pushed forwards: moving while commanded zero.
         since = self.now()
         self.call('stop')
         self.wait_sim(3.0)
