@@ -70,7 +70,8 @@ trajectory:                # same keys as a scenario's `trajectory:` (config/sce
 # stamps are the time law (relative to the first pose), at most 256 poses.
 reference_path_duration: 100.0 # [s] of the generator drawn on ~reference_path for RViz
 travelled_path_stride: 5   # [steps] one pose of ~travelled_path every this many steps
-travelled_path_max: 4000   # [poses] oldest dropped beyond this
+travelled_path_max: 2000   # [poses] oldest dropped beyond this (1000 s at the stride of 5 steps);
+                           #   allocated at start, and each publish serializes all of them
 
 # --- Weights -----------------------------------------------------------------
 weights_file: ""           # target of ~save_weights; "" = $ROS_HOME/nasmc_weights.txt

@@ -125,7 +125,7 @@ void ControllerNode::read_node_parameters() {
   pnh_.param<std::string>("frame_id", frame_id_, "odom");
   pnh_.param("reference_path_duration", reference_path_duration_, 100.0);
   pnh_.param("travelled_path_stride", travelled_path_stride_, 5);
-  pnh_.param("travelled_path_max", travelled_path_max_, 4000);
+  pnh_.param("travelled_path_max", travelled_path_max_, 2000);
   pnh_.param("report_period", report_period_, 0.0);
   if (travelled_path_stride_ < 1 || travelled_path_max_ < 1 || travelled_path_max_ > 1000000)
     throw std::invalid_argument(

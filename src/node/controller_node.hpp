@@ -152,7 +152,7 @@ class ControllerNode {
   std::string frame_id_ = "odom";
   double reference_path_duration_ = 100.0;
   int travelled_path_stride_ = 5;
-  int travelled_path_max_ = 4000;
+  int travelled_path_max_ = 2000;
   double report_period_ = 0;
 
   nasmc_controller controller_{};
