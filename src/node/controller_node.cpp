@@ -133,7 +133,7 @@ void ControllerNode::read_node_parameters() {
   const std::size_t poses = static_cast<std::size_t>(travelled_path_max_);
   travelled_ring_.assign(poses, geometry_msgs::PoseStamped());
   travelled_.poses.assign(poses, geometry_msgs::PoseStamped());
-  travelled_next_ = travelled_count_ = 0;
+  travelled_.poses.clear();  // the capacity stays
   read_supervisor_parameters();
 }
 
@@ -639,6 +639,7 @@ bool ControllerNode::check_time_jump(const ros::Time& now) {
     last_verdict_ = OdometryVerdict::kAccepted;
     last_step_stamp_ = -1;
     resume_pending_ = true;
+    if (!stopped_by_supervisor_) supervisor_.rearm();  // its timers are of the old timeline
   }
   last_now_ = t;
   return jumped;
@@ -735,6 +736,7 @@ void ControllerNode::on_reference_path(const nav_msgs::Path::ConstPtr& msg) {
     return;
   }
   trajectory_ = t;
+  supervisor_.rearm();
   warn_if_too_fast("the reference path");
   // The path's stamps are its time law from now on: its own clock from 0.
   reference_clock_.reset();
@@ -773,7 +775,11 @@ void ControllerNode::control_period() {
     hold(&state);
     return;
   }
-  const nasmc_input in = step_input();
+  nasmc_input in = step_input();
+  // No new odometry since the last step: x(k) = x(k-1) would read as a robot
+  // that did not answer its command (g_hat towards g_min). Command, but learn
+  // nothing from it.
+  if (latest_used_) in.freeze_adaptation = 1;
   // The robot has been sent zero since the last step: the rate limit ramps
   // from there and no weight update is taken with the stale regressors.
   if (resume_pending_) nasmc_controller_notify_stopped(&controller_);
@@ -1105,7 +1111,8 @@ bool ControllerNode::on_reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Re
     ROS_ERROR("initial weights refused after the reset: %s", error.c_str());
   reference_clock_.reset();
   resume_pending_ = true;
-  travelled_.poses.clear();
+  travelled_next_ = travelled_count_ = 0;
+  if (!stopped_by_supervisor_) supervisor_.rearm();  // the reference starts over
   res.success = true;
   res.message =
       std::string("controller reset, reference time 0, weights ") +

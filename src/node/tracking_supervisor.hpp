@@ -45,10 +45,11 @@ class TrackingSupervisor {
   // timers start again from the next usable sample.
   void on_no_measurement();
 
-  // ~start: the trip is cleared. The robot is where the trip left it, so
-  // until its error is back within max_position_error the bound is the
-  // error it starts from plus max_position_error: it may come back, not
-  // drift further.
+  // ~start (also the first start, ~reset and a new reference): the trip is
+  // cleared. The robot may be anywhere (where a trip left it, or away from
+  // the reference's start), so until its error is back within
+  // max_position_error the bound is the error it starts from plus
+  // max_position_error: it may come back, not drift further.
   void rearm();
 
   SupervisorTrip tripped() const { return tripped_; }
@@ -68,7 +69,7 @@ class TrackingSupervisor {
   double worst_error_ = 0;  // largest error in that run
   bool recovering_ = false;
   double recovery_bound_ = 0;
-  bool rearmed_ = false;      // first step after rearm() sets the recovery bound
+  bool rearmed_ = true;       // first step after rearm() sets the recovery bound
   double zero_since_ = -1;    // first period of the current run of zero commands
   double allowance_ = 0;      // braking time granted to that run
   double moving_since_ = -1;  // first period beyond max_idle_speed after it

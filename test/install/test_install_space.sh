@@ -82,12 +82,15 @@ SCRIPT
 chmod +x "$run_installed"
 in_install_space() { "$run_installed" "$@"; }
 
-# Nothing of this clone but the install space on the search paths.
+# Nothing of this clone but the install space on the search paths. The
+# driver stack's workspace (scripts/install-pioneer-stack), which this
+# workspace overlays, is another workspace: its paths may be there.
 environment=$(in_install_space bash -c \
   'echo "$CMAKE_PREFIX_PATH:$ROS_PACKAGE_PATH:$LD_LIBRARY_PATH:$PYTHONPATH"')
 leaks=$(tr ':' '\n' <<<"$environment" |
-  awk -v root="$NASMC_ROOT" -v prefix="$prefix" \
-    '($0 == root || index($0, root "/") == 1) && index($0 "/", prefix "/") != 1')
+  awk -v root="$NASMC_ROOT" -v prefix="$prefix" -v underlay="$NASMC_PIONEER_WS" \
+    '($0 == root || index($0, root "/") == 1) && index($0 "/", prefix "/") != 1 &&
+     index($0 "/", underlay "/") != 1')
 found=$(in_install_space rospack find nasmc 2>&1)
 if [ -n "$leaks" ]; then
   fail "environment: the install space's setup.bash brings in $(tr '\n' ' ' <<<"$leaks")"

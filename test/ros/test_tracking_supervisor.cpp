@@ -10,6 +10,13 @@ namespace {
 const double kT0 = 0.1;
 const double kDecel[2] = {0.3, 1.745};
 
+// A supervisor whose robot has been on the path (within the bound) once.
+TrackingSupervisor on_the_path(const SupervisorLimits& limits = SupervisorLimits()) {
+  TrackingSupervisor s(limits);
+  s.on_step(-100, 0.0);
+  return s;
+}
+
 // Steps at T0 from t with a constant error until the supervisor trips;
 // returns the time of the trip, or -1 after `steps`.
 double step_until_trip(TrackingSupervisor* s, double t, double error, int steps) {
@@ -19,7 +26,7 @@ double step_until_trip(TrackingSupervisor* s, double t, double error, int steps)
 }
 
 TEST(TrackingSupervisor, TripsAfterTheErrorStaysBeyondTheBoundForTheDuration) {
-  TrackingSupervisor s;
+  TrackingSupervisor s = on_the_path();
   EXPECT_EQ(-1, step_until_trip(&s, 0, 0.49, 100));
   const double t = step_until_trip(&s, 10, 0.51, 100);
   EXPECT_NEAR(11.0, t, 1e-9);
@@ -31,7 +38,7 @@ TEST(TrackingSupervisor, TripsAfterTheErrorStaysBeyondTheBoundForTheDuration) {
 }
 
 TEST(TrackingSupervisor, AnErrorBackWithinTheBoundRestartsTheTimer) {
-  TrackingSupervisor s;
+  TrackingSupervisor s = on_the_path();
   double t = 0;
   for (int round = 0; round < 5; ++round) {
     EXPECT_EQ(-1, step_until_trip(&s, t, 0.8, 9));  // 0.8 s beyond: not yet
@@ -45,12 +52,12 @@ TEST(TrackingSupervisor, AnErrorBackWithinTheBoundRestartsTheTimer) {
 TEST(TrackingSupervisor, ZeroDurationTripsOnTheFirstStepBeyond) {
   SupervisorLimits l;
   l.max_error_duration = 0;
-  TrackingSupervisor s(l);
+  TrackingSupervisor s = on_the_path(l);
   EXPECT_EQ(SupervisorTrip::kPositionError, s.on_step(3.0, 0.6));
 }
 
 TEST(TrackingSupervisor, AfterRearmTheRobotMayComeBackButNotDriftFurther) {
-  TrackingSupervisor s;
+  TrackingSupervisor s = on_the_path();
   ASSERT_GT(step_until_trip(&s, 0, 1.2, 100), 0);
   s.rearm();
   EXPECT_EQ(SupervisorTrip::kNone, s.tripped());
@@ -67,13 +74,30 @@ TEST(TrackingSupervisor, AfterRearmTheRobotMayComeBackButNotDriftFurther) {
 }
 
 TEST(TrackingSupervisor, DriftingFurtherWhileRecoveringTrips) {
-  TrackingSupervisor s;
+  TrackingSupervisor s = on_the_path();
   ASSERT_GT(step_until_trip(&s, 0, 1.0, 100), 0);
   s.rearm();
   EXPECT_EQ(-1, step_until_trip(&s, 20, 1.0, 1));
   const double t = step_until_trip(&s, 20.1, 1.6, 100);
   EXPECT_NEAR(21.1, t, 1e-9);
   EXPECT_NE(std::string::npos, s.reason().find("recovering")) << s.reason();
+}
+
+TEST(TrackingSupervisor, ARobotStartingAwayFromTheReferenceMayComeToIt) {
+  TrackingSupervisor s;  // as at start-up: armed as after ~start
+  double t = 0;
+  for (double e = 2.0; e > 0.05; e -= 0.02, t += kT0)
+    ASSERT_EQ(SupervisorTrip::kNone, s.on_step(t, e)) << e;
+  EXPECT_FALSE(s.recovering());
+  // Once on the path, the normal bound.
+  EXPECT_GT(step_until_trip(&s, t, 0.6, 20), 0);
+}
+
+TEST(TrackingSupervisor, ARobotStartingAwayThatDriftsFurtherTrips) {
+  TrackingSupervisor s;
+  EXPECT_EQ(-1, step_until_trip(&s, 0, 2.0, 1));
+  EXPECT_NEAR(2.5, s.position_bound(), 1e-12);
+  EXPECT_GT(step_until_trip(&s, 0.1, 2.6, 20), 0);
 }
 
 TEST(TrackingSupervisor, BrakingAtTheFirmwareRateIsNotMoving) {

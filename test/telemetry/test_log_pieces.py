@@ -82,6 +82,10 @@ class LogPieces(unittest.TestCase):
             time.sleep(1.0)
         finally:
             self.stop(recorder)
+        # rosbag's recorder closes its last piece after the wrapper exits.
+        self.assertTrue(faultlib.wait_for(
+            lambda: not glob.glob(os.path.join(self.dir, 'bag-*.active')), 30),
+            os.listdir(self.dir))
         bags = sorted(glob.glob(os.path.join(self.dir, 'bag-*.bag')))
         self.assertEqual(2, len(bags), os.listdir(self.dir))
         numbers = []
