@@ -154,6 +154,20 @@ void ControllerNode::read_supervisor_parameters() {
   supervisor_.set_limits(l);
 
   DiagnosticThresholds& t = diagnostic_thresholds_;
+  // A misspelt threshold would be ignored silently: refuse it.
+  const std::vector<std::string> known = {
+      "rate_tolerance",    "rate_window",      "position_error_warn", "saturation_window",
+      "saturation_warn",   "saturation_error", "delay_warn",          "g_margin_warn",
+      "weight_bound_warn", "covariance_warn"};
+  XmlRpc::XmlRpcValue given;
+  if (pnh_.getParam("diagnostics", given)) {
+    if (given.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      throw std::invalid_argument("~diagnostics must be a mapping of thresholds");
+    for (auto it = given.begin(); it != given.end(); ++it)
+      if (std::find(known.begin(), known.end(), it->first) == known.end())
+        throw std::invalid_argument("unknown parameter ~diagnostics/" + it->first +
+                                    " (config/node.yaml lists the thresholds)");
+  }
   pnh_.param("diagnostics/rate_tolerance", t.rate_tolerance, t.rate_tolerance);
   pnh_.param("diagnostics/rate_window", t.rate_window, t.rate_window);
   pnh_.param("diagnostics/position_error_warn", t.position_error_warn, t.position_error_warn);

@@ -97,6 +97,17 @@ class NodeLifecycle(unittest.TestCase):
         rospy.set_param('/bad_trigger/use_robot_description', False)
         self.assert_refused(['__name:=bad_trigger'], 'trigger')
 
+    def test_bad_supervisor_and_diagnostics_parameters(self):
+        rospy.set_param('/bad_supervisor/max_position_error', -0.5)
+        rospy.set_param('/bad_supervisor/use_robot_description', False)
+        self.assert_refused(['__name:=bad_supervisor'], '~max_position_error')
+        rospy.set_param('/misspelt_threshold/diagnostics/rate_tolerence', 0.3)
+        rospy.set_param('/misspelt_threshold/use_robot_description', False)
+        self.assert_refused(['__name:=misspelt_threshold'], 'diagnostics/rate_tolerence')
+        rospy.set_param('/bad_threshold/diagnostics/saturation_warn', 2.0)
+        rospy.set_param('/bad_threshold/use_robot_description', False)
+        self.assert_refused(['__name:=bad_threshold'], 'saturation_warn')
+
     def test_last_command_is_zero_after_sigint(self):
         self.check_last_command_is_zero(signal.SIGINT, '/shutdown_sigint')
 
