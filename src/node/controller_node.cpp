@@ -1098,11 +1098,11 @@ bool ControllerNode::on_start(std_srvs::Trigger::Request&, std_srvs::Trigger::Re
   if (!running_) {
     running_ = true;
     resume_pending_ = true;
+    supervisor_.rearm();  // the robot may have been moved while stopped
+    stepped_since_start_ = false;
   }
   stopped_by_jump_ = false;
-  if (stopped_by_supervisor_) supervisor_.rearm();
   stopped_by_supervisor_ = false;
-  stepped_since_start_ = false;
   res.success = true;
   res.message = "running at trajectory time " + std::to_string(reference_clock_.time()) + " s";
   ROS_INFO("%s", res.message.c_str());
