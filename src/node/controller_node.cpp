@@ -134,10 +134,10 @@ void ControllerNode::read_node_parameters() {
   travelled_ring_.assign(poses, geometry_msgs::PoseStamped());
   travelled_.poses.assign(poses, geometry_msgs::PoseStamped());
   travelled_.poses.clear();  // the capacity stays
-  read_supervisor_parameters();
+  read_supervision_parameters();
 }
 
-void ControllerNode::read_supervisor_parameters() {
+void ControllerNode::read_supervision_parameters() {
   SupervisorLimits l;
   pnh_.param("max_position_error", l.max_position_error, l.max_position_error);
   pnh_.param("max_error_duration", l.max_error_duration, l.max_error_duration);
@@ -830,7 +830,7 @@ void ControllerNode::supervise_step(const ros::Time& now, double position_error)
   last_position_error_ = position_error;
   stepped_since_start_ = true;
   const SupervisorTrip trip = supervisor_.on_step(now.toSec(), position_error);
-  if (trip != SupervisorTrip::kNone) on_supervisor_trip(trip);
+  if (trip != SupervisorTrip::kNone) on_supervisor_trip();
 }
 
 void ControllerNode::supervise_hold(const ros::Time& now, const nasmc::ControllerState& state) {
@@ -844,18 +844,17 @@ void ControllerNode::supervise_hold(const ros::Time& now, const nasmc::Controlle
   }
   const SupervisorTrip trip =
       supervisor_.on_zero_command(now.toSec(), latest_.speed, controller_.settings.max_accel);
-  if (trip != SupervisorTrip::kNone) on_supervisor_trip(trip);
+  if (trip != SupervisorTrip::kNone) on_supervisor_trip();
 }
 
 // Zero command and no step (so no adaptation) until ~start.
-void ControllerNode::on_supervisor_trip(SupervisorTrip trip) {
+void ControllerNode::on_supervisor_trip() {
   const bool was_running = running_;
   running_ = false;
   stopped_by_supervisor_ = true;
   publish_zero();
   ROS_ERROR("tracking supervisor: %s; %s: call ~start to go on", supervisor_.reason().c_str(),
             was_running ? "robot stopped" : "the robot stays commanded zero");
-  (void)trip;
   if (diagnostics_) diagnostics_->force_update();
 }
 

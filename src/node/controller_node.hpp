@@ -62,7 +62,8 @@ class ControllerNode {
   // limits in effect, the log, topics and services, dynamic_reconfigure,
   // telemetry, the driver's limits, the loop.
   void read_node_parameters();
-  void read_supervisor_parameters();
+  // ~max_position_error ... and the ~diagnostics/ thresholds.
+  void read_supervision_parameters();
   void init_controller(nasmc_settings settings);
   void log_parameters(const ParamLog& log) const;
   void advertise_and_subscribe();
@@ -114,7 +115,7 @@ class ControllerNode {
   // The supervisor's verdict on a step, or on a period of zero command.
   void supervise_step(const ros::Time& now, double position_error);
   void supervise_hold(const ros::Time& now, const nasmc::ControllerState& state);
-  void on_supervisor_trip(SupervisorTrip trip);
+  void on_supervisor_trip();
   nasmc_input step_input() const;
   void send_command(const nasmc_output& out, double command[2]);
   double advance_reference_clock(const nasmc_output& out);
