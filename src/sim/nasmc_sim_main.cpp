@@ -93,7 +93,8 @@ class CsvWriter : public nasmc::StepObserver {
             "speed_lin,speed_ang,x_ref_lin,x_ref_ang,u_lin,u_ang,s_lin,s_ang,"
             "e_lin,e_ang,position_error,f_hat_lin,f_hat_ang,g_hat_lin,g_hat_ang,"
             "delta_hat_lin,delta_hat_ang,u_delta_lin,u_delta_ang,"
-            "weight_norm_f,weight_norm_g,weight_norm_delta,status\n";
+            "weight_norm_f,weight_norm_g,weight_norm_delta,status,"
+            "accel_limit_lin,accel_limit_ang,delay_steps\n";
     out_.precision(9);
   }
   void set_label(const std::string& label) { label_ = label; }
@@ -107,7 +108,8 @@ class CsvWriter : public nasmc::StepObserver {
          << o.e[1] << ',' << r.position_error << ',' << o.f_hat[0] << ',' << o.f_hat[1] << ','
          << o.g_hat[0] << ',' << o.g_hat[1] << ',' << o.delta_hat[0] << ',' << o.delta_hat[1] << ','
          << o.u_delta[0] << ',' << o.u_delta[1] << ',' << o.weight_norm_f << ',' << o.weight_norm_g
-         << ',' << o.weight_norm_delta << ',' << o.status << '\n';
+         << ',' << o.weight_norm_delta << ',' << o.status << ',' << o.accel_limit[0] << ','
+         << o.accel_limit[1] << ',' << o.delay_steps << '\n';
   }
 
  private:

@@ -385,10 +385,22 @@ TEST(TelemetryPlot, PlotToolReadsTheSimulatorCsv) {
   const std::size_t c_s_lin = column("s_lin");
   const std::size_t c_point_y = column("point_y");
   const std::size_t c_error = column("position_error");
+  const std::size_t c_limit_lin = column("accel_limit_lin");
+  const std::size_t c_limit_ang = column("accel_limit_ang");
+  const std::size_t c_delay = column("delay_steps");
   DumpTable table(read_file(dir + "/dump.tsv"));
   std::size_t r = 0;
   for (; std::getline(lines, line); ++r) {
     const std::vector<std::string> cells = split_csv(line);
+    ASSERT_EQ(cells.size(), header.size()) << r;
+    // the firmware model in effect: limits within (0, max_accel], a whole delay
+    const double limit_lin = std::strtod(cells[c_limit_lin].c_str(), nullptr);
+    const double limit_ang = std::strtod(cells[c_limit_ang].c_str(), nullptr);
+    EXPECT_TRUE(limit_lin > 0.0 && limit_lin <= 1.0) << r << ": " << limit_lin;
+    EXPECT_TRUE(limit_ang > 0.0 && limit_ang <= 5.0) << r << ": " << limit_ang;
+    const int delay = std::atoi(cells[c_delay].c_str());
+    EXPECT_EQ(cells[c_delay], std::to_string(delay)) << r;
+    EXPECT_TRUE(delay >= 0 && delay <= NASMC_MAX_DELAY_STEPS) << r << ": " << delay;
     ASSERT_LT(r, table.rows());
     EXPECT_EQ(table.text(r, "run"), cells[c_controller]) << r;
     EXPECT_EQ(table.number(r, "S0"), std::strtod(cells[c_s_lin].c_str(), nullptr)) << r;
