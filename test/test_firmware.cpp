@@ -106,6 +106,56 @@ TEST(LimitDetector, FindsAFirmwareLimitItWasNotTold) {
   }
 }
 
+// The slow pentagon of pentagon_load_firmware.yaml from its start 0.2 m
+// behind, on the two robots whose start shows it: the controller's command
+// settles while the robot, at 0.3 m/s^2, is still ramping towards it, too
+// short a ramp of the command for the ramp comparison. The robot closes
+// the gap by the same step each sample, where a first-order robot would
+// close the same share of it. Within 5 s the limit in effect is within
+// 20 % of the robot's. (On the faster robots the command keeps ramping
+// along ahead of the robot, a constant gap that a sluggish robot would
+// show as well; their limit is found in corners, later.)
+TEST(LimitDetector, FindsALimitFromAGapClosedAtAConstantRate) {
+  for (auto id : {NASMC_ROBOT_P2_WITH_COMPUTER, NASMC_ROBOT_P3DX_WITHOUT_LASER}) {
+    const nasmc_settings s = controller_defaults();
+    ClosedLoop run(s, robot(id, 0.3, 5.0, 0), pentagon(0.2));
+    nasmc_output last{};
+    run.steps(50, [&](long, const nasmc_output& out) { last = out; });
+    EXPECT_NEAR(last.accel_limit[0], 0.3, 0.2 * 0.3) << nasmc_robot_name(id);
+    EXPECT_TRUE(last.status & NASMC_STATUS_LIMIT_OBSERVED) << nasmc_robot_name(id);
+    EXPECT_EQ(last.accel_limit[1], s.max_accel[1]);
+  }
+}
+
+// Told the robot's own limits, the slowest identified robot at twice its
+// inertia on a fast figure eight (0.44 m/s peak): it lags its commands
+// all the time, and a first-order lag is not a limit. The limit in effect
+// stays within 20 % of the one told.
+TEST(LimitDetector, LeavesASluggishRobotItsToldLimit) {
+  nasmc_settings s = controller_defaults();
+  s.max_accel[0] = 0.9;
+  s.max_accel[1] = 1.9;
+  nasmc_plant_settings ps = robot(NASMC_ROBOT_P3DX_WITHOUT_LASER, 0.9, 1.9, 1);
+  ps.speed_noise_std[0] = 0.002;
+  ps.speed_noise_std[1] = 0.005;
+  ps.load_change_count = 1;
+  ps.load_changes[0].time = 0.0;
+  for (double& v : ps.load_changes[0].theta_scale) v = 1.0;
+  ps.load_changes[0].theta_scale[0] = ps.load_changes[0].theta_scale[1] = 2.0;
+  nasmc_trajectory eight;
+  nasmc_trajectory_default(&eight);
+  eight.type = NASMC_TRAJ_LEMNISCATE;
+  eight.size = 1.0;
+  eight.period = 20.0;  // peak path speed about 0.44 m/s
+  ClosedLoop run(s, ps, eight);
+  double lowest[2] = {1e9, 1e9};
+  run.steps(1500, [&](long, const nasmc_output& out) {
+    for (int i = 0; i < 2; ++i) lowest[i] = std::fmin(lowest[i], out.accel_limit[i]);
+  });
+  EXPECT_GE(lowest[0], 0.8 * s.max_accel[0]);
+  EXPECT_GE(lowest[1], 0.8 * s.max_accel[1]);
+}
+
 // A robot whose firmware allows what the controller assumes keeps that
 // limit, on every identified robot, with a speed bias, slip and a load
 // change that make its speeds lag its commands.
@@ -173,6 +223,24 @@ TEST(DelayEstimate, FindsTheRobotsDelay) {
       EXPECT_EQ(last, delay) << "accel " << accel;
       EXPECT_EQ(changes_late, 0) << "delay " << delay << " accel " << accel;
     }
+  }
+}
+
+// A limit the controller was not told (0.3 m/s^2 against its 1.0) makes
+// the robot's first ramp slower than the firmware model's, which a longer
+// delay would explain. Once the limit is found, the candidates are judged
+// afresh: the estimate settles on the robot's delay of 0 and keeps it.
+TEST(DelayEstimate, SettlesOnTheDelayOnceAnUntoldLimitIsFound) {
+  for (int id = 0; id < NASMC_ROBOT_COUNT; ++id) {
+    const nasmc_settings s = controller_defaults();
+    ClosedLoop run(s, robot(static_cast<nasmc_robot_id>(id), 0.3, 5.0, 0), pentagon(0.2));
+    int last = -1, changes_late = 0;
+    run.steps(900, [&](long k, const nasmc_output& out) {
+      if (k > 300 && out.delay_steps != last) ++changes_late;
+      last = out.delay_steps;
+    });
+    EXPECT_EQ(last, 0) << nasmc_robot_name(static_cast<nasmc_robot_id>(id));
+    EXPECT_EQ(changes_late, 0) << nasmc_robot_name(static_cast<nasmc_robot_id>(id));
   }
 }
 

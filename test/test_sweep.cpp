@@ -313,4 +313,19 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
   for (int k = 0; k < kClasses; ++k) EXPECT_EQ(per_class[k], kCasesPerClass) << k;
 }
 
+// Told the firmware's limits, the slowest robots (Pioneer 3DX without
+// laser, theta1 0.53 s, at up to 2.5x its inertia) lag every command on
+// fast figure eights and tight paths: a first-order lag, which the limit
+// detector must not take for a lower limit. Cases of seed 3 where an
+// earlier detector did (it lowered the linear limit to 0.27-0.30 m/s^2).
+TEST(SweepFirmware, AToldLimitStaysOnSluggishRobots) {
+  for (int index : {2, 39, 52, 54}) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(3, index);
+    const nasmc::SweepRun r = nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kTold), NASMC_NASMC);
+    SCOPED_TRACE(c.summary);
+    for (int i = 0; i < 2; ++i)
+      EXPECT_GE(r.final_accel_limit[i], 0.8 * c.scenario.plant.max_accel[i]) << "channel " << i;
+  }
+}
+
 }  // namespace

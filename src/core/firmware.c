@@ -23,6 +23,10 @@
  * (a sluggish robot, theta1 0.5 s, shows 0.8 of its firmware's ramp over
  * the window). */
 #define DETECT_MARGIN 1.15
+/* closing_at_a_ramp(): the steps of the two halves of the window agree
+ * within DETECT_CLOSING_FLAT while step / gap changed by DETECT_CLOSING_GAP. */
+#define DETECT_CLOSING_FLAT 0.2
+#define DETECT_CLOSING_GAP 1.3
 /* The limit in effect never drops below this share of max_accel. */
 #define DETECT_FLOOR 0.3
 /* Samples of pushing at the limit with the robot keeping up before the
@@ -40,6 +44,15 @@
  * packet later, and predicting one sample too far costs less than one too
  * short. */
 #define DELAY_INITIAL 1
+
+/* The lowest limit the detector may find: detect_floor, or DETECT_FLOOR
+ * max_accel if higher, never above max_accel. */
+static double detect_floor(const nasmc_settings *s, int i)
+{
+    const double relative = DETECT_FLOOR * s->max_accel[i];
+    const double wanted = relative > s->detect_floor[i] ? relative : s->detect_floor[i];
+    return wanted < s->max_accel[i] ? wanted : s->max_accel[i];
+}
 
 static int delay_setting(const nasmc_settings *s)
 {
@@ -157,11 +170,45 @@ static void push_history(nasmc_firmware_state *fw, const double x[2])
     if (fw->hist_count <= NASMC_DETECT_WINDOW) fw->hist_count++;
 }
 
+/* The second sign of a lower limit, for ramps too short for the first
+ * (the model's command arrives within a sample or two while the robot
+ * takes many): the robot closes the gap to the command by the same step
+ * every sample, as a ramp does, while a first-order robot closes the same
+ * share of it. Compares the two halves of the window. */
+static int closing_at_a_ramp(const nasmc_controller *c, int i)
+{
+    const nasmc_settings *s = &c->settings;
+    const nasmc_firmware_state *fw = &c->state.fw;
+    const double step = fw->accel_limit[i] * s->t0;
+    const double dx_late = 0.5 * (fw->x_hist[0][i] - fw->x_hist[2][i]);
+    const double dx_early = 0.5 * (fw->x_hist[3][i] - fw->x_hist[5][i]);
+    const double gap_late =
+        0.5 * (fw->v_hist[0][i] - fw->x_hist[1][i] + fw->v_hist[1][i] - fw->x_hist[2][i]);
+    const double gap_early =
+        0.5 * (fw->v_hist[3][i] - fw->x_hist[4][i] + fw->v_hist[4][i] - fw->x_hist[5][i]);
+    const double dx_low = fmin(fabs(dx_late), fabs(dx_early));
+    const double dx_high = fmax(fabs(dx_late), fabs(dx_early));
+    double r_late, r_early;
+    /* moving towards the command in both halves, at least at the lowest
+     * firmware ramp there is: a robot behind a ramp soon moves at its rate */
+    if (!(dx_late * dx_early > 0.0 && dx_late * gap_late > 0.0 && dx_early * gap_early > 0.0))
+        return 0;
+    if (dx_low < 0.9 * detect_floor(s, i) * s->t0) return 0;
+    if (dx_high - dx_low > DETECT_CLOSING_FLAT * dx_high) return 0;
+    if (dx_high * DETECT_RATIO >= step) return 0;
+    /* the gap moved by two of those steps at least between the halves
+     * (3 samples apart): not a steady lag, nor the offset of theta4 != 1 */
+    if (fabs(gap_late - gap_early) < 2.0 * dx_high) return 0;
+    r_late = fabs(dx_late / gap_late);
+    r_early = fabs(dx_early / gap_early);
+    return fmax(r_late, r_early) >= DETECT_CLOSING_GAP * fmin(r_late, r_early);
+}
+
 /* Compares how fast the measured speed moves with how fast the model's
  * applied command moves, over NASMC_DETECT_WINDOW samples. A firmware
  * limit below the one in effect makes the robot ramp at its own limit
  * while the model ramps at ours: the gap grows and the measured
- * acceleration stays flat. */
+ * acceleration stays flat. Or closing_at_a_ramp(). */
 static void detect_limits(nasmc_controller *c)
 {
     const nasmc_settings *s = &c->settings;
@@ -180,8 +227,13 @@ static void detect_limits(nasmc_controller *c)
         /* a firmware ramp holds the acceleration flat; a first-order lag
          * lets it grow towards the command's */
         const int flat = fabs(a_meas) <= DETECT_FLAT * fabs(a_meas_before) + 0.05 * limit;
+        /* linear only: a corner's angular ramp is short, and the robot's
+         * own angular lag (theta2) shapes it as much as a limit would; on
+         * the sweep the test lowered loaded robots' angular limits */
+        const int closing = i == 0 && closing_at_a_ramp(c, i);
         const int lagging =
-            ramping && a_meas * a_cmd >= 0.0 && fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat;
+            (ramping && a_meas * a_cmd >= 0.0 && fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
+            closing;
         /* the robot follows a ramp at the limit: the firmware may allow
          * more (one DETECT_MARGIN below the limit would fail this) */
         const int keeping_up = fabs(a_cmd) >= 0.9 * limit && fabs(a_meas) >= KEEPUP_SHARE * limit &&
@@ -191,12 +243,7 @@ static void detect_limits(nasmc_controller *c)
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
                 fw->run_peak[i] = fabs(a_meas);
             if (++fw->mismatch_run[i] >= DETECT_RUN) {
-                const double relative_floor = DETECT_FLOOR * s->max_accel[i];
-                const double floor_wanted =
-                    relative_floor > s->detect_floor[i] ? relative_floor : s->detect_floor[i];
-                /* a floor above max_accel would raise the limit */
-                const double floor =
-                    floor_wanted < s->max_accel[i] ? floor_wanted : s->max_accel[i];
+                const double floor = detect_floor(s, i);
                 const double observed = DETECT_MARGIN * fw->run_peak[i];
                 const double lowered = observed > floor ? observed : floor;
                 if (lowered < limit) {
@@ -205,6 +252,10 @@ static void detect_limits(nasmc_controller *c)
                      * measured speed shows best */
                     int j;
                     fw->accel_limit[i] = lowered;
+                    /* the delay candidates were judged under the old limit,
+                     * where a longer delay mimics a slower ramp */
+                    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) fw->cand_residual[j] = 0.0;
+                    fw->candidate_count = 0;
                     fw->applied[i] = fw->x_hist[0][i];
                     for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) {
                         fw->cand_applied[j][i] = fw->x_hist[0][i];
@@ -261,8 +312,12 @@ static void estimate_delay(nasmc_controller *c)
         fw->candidate_count = 0;
         return;
     }
-    if (best == fw->delay_candidate) {
+    /* confirmed by direction, not by candidate: two neighbours that both
+     * beat the delay in effect (3 and 4 when it is 1) take turns as the
+     * best, and the estimate moves one step at a time anyway */
+    if ((best > fw->delay) == (fw->delay_candidate > fw->delay) && fw->candidate_count > 0) {
         fw->candidate_count++;
+        fw->delay_candidate = best;
     } else {
         fw->delay_candidate = best;
         fw->candidate_count = 1;
