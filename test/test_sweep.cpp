@@ -321,7 +321,8 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
 TEST(SweepFirmware, AToldLimitStaysOnSluggishRobots) {
   for (int index : {2, 39, 52, 54}) {
     const nasmc::SweepCase c = nasmc::draw_sweep_case(3, index);
-    const nasmc::SweepRun r = nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kTold), NASMC_NASMC);
+    const nasmc::SweepRun r =
+        nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kTold), NASMC_NASMC);
     SCOPED_TRACE(c.summary);
     for (int i = 0; i < 2; ++i)
       EXPECT_GE(r.final_accel_limit[i], 0.8 * c.scenario.plant.max_accel[i]) << "channel " << i;

@@ -237,7 +237,7 @@ typedef struct {
     double cand_gain[NASMC_MAX_DELAY_STEPS + 1][2];  /* b */
     double cand_cov[NASMC_MAX_DELAY_STEPS + 1][2];   /* its variance */
     double cand_residual[NASMC_MAX_DELAY_STEPS + 1]; /* a priori errors^2 */
-    int delay_candidate, candidate_count; /* the latest best, samples it kept its side */
+    int delay_candidate, candidate_count;            /* the latest best, samples it kept its side */
 } nasmc_firmware_state;
 
 /* Learning state and memory between steps. Everything reset() clears. */

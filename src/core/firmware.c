@@ -231,9 +231,9 @@ static void detect_limits(nasmc_controller *c)
          * own angular lag (theta2) shapes it as much as a limit would; on
          * the sweep the test lowered loaded robots' angular limits */
         const int closing = i == 0 && closing_at_a_ramp(c, i);
-        const int lagging =
-            (ramping && a_meas * a_cmd >= 0.0 && fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
-            closing;
+        const int lagging = (ramping && a_meas * a_cmd >= 0.0 &&
+                             fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
+                            closing;
         /* the robot follows a ramp at the limit: the firmware may allow
          * more (one DETECT_MARGIN below the limit would fail this) */
         const int keeping_up = fabs(a_cmd) >= 0.9 * limit && fabs(a_meas) >= KEEPUP_SHARE * limit &&
