@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """roslaunch nasmc identify.launch sim:=true, as a user runs it: the
 simulated Pioneer 2 with computer (config/scenarios/identification/) on the
-identification trajectory for 60 s of simulated time at 20x, recorded and
-identified by nasmc_identify, which ends the launch.
+identification trajectory for 60 s of simulated time at 20x (divided by
+NASMC_TEST_SLOWDOWN), recorded and identified by nasmc_identify, which
+ends the launch.
 
 Asserts: the launch ends by itself with status 0; the bag is there; the
 snippet written to `out` has oracle.theta and adaptive.theta_init (six
@@ -35,9 +36,12 @@ class IdentifyLaunch(unittest.TestCase):
         port = free_port()
         env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
         log = open(os.path.join(work, 'launch.log'), 'w+')
+        # slower nodes (the sanitized stage) get a slower robot, as in the
+        # other rostests: at 20x they read odometry late and the data lag
+        rate = 20.0 / float(os.environ.get('NASMC_TEST_SLOWDOWN', '1'))
         proc = subprocess.Popen(
             ['roslaunch', '-p', str(port), 'nasmc', 'identify.launch', 'sim:=true',
-             'real_time_factor:=20', 'duration:=60', 'output:=screen',
+             'real_time_factor:=%g' % rate, 'duration:=60', 'output:=screen',
              'bag:=' + bag, 'out:=' + out],
             stdout=log, stderr=subprocess.STDOUT, env=env)
         try:
