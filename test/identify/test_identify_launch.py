@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """roslaunch nasmc identify.launch sim:=true, as a user runs it: the
 simulated Pioneer 2 with computer (config/scenarios/identification/) on the
-identification trajectory for 60 s of simulated time at 20x (divided by
+identification trajectory for 60 s of simulated time at 10x (divided by
 NASMC_TEST_SLOWDOWN), recorded and identified by nasmc_identify, which
 ends the launch.
 
@@ -36,9 +36,10 @@ class IdentifyLaunch(unittest.TestCase):
         port = free_port()
         env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
         log = open(os.path.join(work, 'launch.log'), 'w+')
-        # slower nodes (the sanitized stage) get a slower robot, as in the
-        # other rostests: at 20x they read odometry late and the data lag
-        rate = 20.0 / float(os.environ.get('NASMC_TEST_SLOWDOWN', '1'))
+        # identify.launch's default 10x; slower nodes (the sanitized stage)
+        # get a slower robot, as in the other rostests. At 20x, beside a
+        # build, the node read odometry late and theta1 came out 6-9 % low
+        rate = 10.0 / float(os.environ.get('NASMC_TEST_SLOWDOWN', '1'))
         proc = subprocess.Popen(
             ['roslaunch', '-p', str(port), 'nasmc', 'identify.launch', 'sim:=true',
              'real_time_factor:=%g' % rate, 'duration:=60', 'output:=screen',

@@ -5,7 +5,7 @@ simulated robot (pioneer_sim_node as RosAria, owning /clock), telemetry on.
 Asserts: the node's resident memory (VmRSS) after the first 5 simulated
 minutes grows by less than 1 MiB to the end; the simulation ran at
 ~min_real_time_factor or faster; tracking holds to the end (RMS position
-error of each 10-minute window after the first under ~rms_bound, no
+error of each complete 10-minute window after the first under ~rms_bound, no
 supervisor stop, the node running at the end); the travelled path stays
 within ~travelled_path_max poses."""
 import math
@@ -117,7 +117,11 @@ class LongRun(unittest.TestCase):
         self.assertEqual(0, stops)
         self.assertEqual(last.MODE_RUNNING, last.mode)
         self.assertLessEqual(poses, path_max)
-        rms = [(i, math.sqrt(s / n)) for i, (s, n) in windows if i >= 1 and n > 0]
+        # the first window holds the start; the last one open when the run
+        # stopped may hold a few samples only (one corner's worth)
+        last_window = windows[-1][0] if windows else 0
+        rms = [(i, math.sqrt(s / n)) for i, (s, n) in windows
+               if 1 <= i < last_window and n > 0]
         rospy.loginfo('long run: RMS error per %.0f s window: %s', WINDOW,
                       ', '.join('%.4f' % r for _, r in rms))
         self.assertGreaterEqual(len(rms), int(duration / WINDOW) - 1)
