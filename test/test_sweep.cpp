@@ -317,7 +317,7 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
 // laser, theta1 0.53 s, at up to 2.5x its inertia) lag every command on
 // fast figure eights and tight paths: a first-order lag, which the limit
 // detector must not take for a lower limit. Cases of seed 3 where an
-// earlier detector did (it lowered the linear limit to 0.27-0.30 m/s^2).
+// earlier detector did (it lowered the linear limit to 0.25-0.30 m/s^2).
 TEST(SweepFirmware, AToldLimitStaysOnSluggishRobots) {
   for (int index : {2, 39, 52, 54}) {
     const nasmc::SweepCase c = nasmc::draw_sweep_case(3, index);

@@ -229,7 +229,8 @@ static void detect_limits(nasmc_controller *c)
         const int flat = fabs(a_meas) <= DETECT_FLAT * fabs(a_meas_before) + 0.05 * limit;
         /* linear only: a corner's angular ramp is short, and the robot's
          * own angular lag (theta2) shapes it as much as a limit would; on
-         * the sweep the test lowered loaded robots' angular limits */
+         * pentagon_load_firmware the test lowered the loaded robot's
+         * angular limit to the floor, 1.5 rad/s^2 against its 1.745 */
         const int closing = i == 0 && closing_at_a_ramp(c, i);
         const int lagging = (ramping && a_meas * a_cmd >= 0.0 &&
                              fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
@@ -252,15 +253,15 @@ static void detect_limits(nasmc_controller *c)
                      * measured speed shows best */
                     int j;
                     fw->accel_limit[i] = lowered;
-                    /* the delay candidates were judged under the old limit,
-                     * where a longer delay mimics a slower ramp */
-                    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) fw->cand_residual[j] = 0.0;
-                    fw->candidate_count = 0;
                     fw->applied[i] = fw->x_hist[0][i];
                     for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) {
                         fw->cand_applied[j][i] = fw->x_hist[0][i];
                         fw->sent[j][i] = fw->x_hist[0][i];
+                        /* the delay candidates were judged under the old
+                         * limit, where a longer delay mimics a slower ramp */
+                        fw->cand_residual[j] = 0.0;
                     }
+                    fw->candidate_count = 0;
                     if (fw->quiet[i] < NASMC_DETECT_WINDOW + 1)
                         fw->quiet[i] = NASMC_DETECT_WINDOW + 1;
                 }

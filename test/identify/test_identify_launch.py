@@ -38,7 +38,7 @@ class IdentifyLaunch(unittest.TestCase):
         log = open(os.path.join(work, 'launch.log'), 'w+')
         # identify.launch's default 10x; slower nodes (the sanitized stage)
         # get a slower robot, as in the other rostests. At 20x, beside a
-        # build, the node read odometry late and theta1 came out 6-9 % low
+        # build, the node read odometry late and theta1 came out 5.7-9.3 % low
         rate = 10.0 / float(os.environ.get('NASMC_TEST_SLOWDOWN', '1'))
         proc = subprocess.Popen(
             ['roslaunch', '-p', str(port), 'nasmc', 'identify.launch', 'sim:=true',
