@@ -329,4 +329,18 @@ TEST(SweepFirmware, AToldLimitStaysOnSluggishRobots) {
   }
 }
 
+// Not told, a firmware limit between the floor and the default shows
+// only at the ends of the path's ramps, a sample or two each: seed 1 case
+// 112 (a 2.94 m pentagon at 0.244 m/s, 0.382 m/s^2 on a Pioneer 3DX) kept
+// 1.0 m/s^2 for all of its 150 s when the closing test had to hold five
+// samples in a row.
+TEST(SweepFirmware, AnUntoldLimitIsFoundAtTheEndsOfRamps) {
+  const nasmc::SweepCase c = nasmc::draw_sweep_case(1, 112);
+  const nasmc::SweepRun r =
+      nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kNotTold), NASMC_NASMC);
+  SCOPED_TRACE(c.summary);
+  EXPECT_NEAR(r.final_accel_limit[0], c.scenario.plant.max_accel[0],
+              0.2 * c.scenario.plant.max_accel[0]);
+}
+
 }  // namespace

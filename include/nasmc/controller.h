@@ -227,10 +227,13 @@ typedef struct {
     double x_hist[NASMC_DETECT_WINDOW + 2][2]; /* x(k-j) */
     double v_hist[NASMC_DETECT_WINDOW + 1][2]; /* v(k-1-j) */
     int hist_count;
-    int mismatch_run[2]; /* samples the robot lagged the model in a row */
-    int lagging_now[2];  /* it lags in this sample: learn nothing from it */
-    int keepup_run[2];   /* samples the robot kept up at the limit */
-    double run_peak[2];  /* fastest averaged acceleration in the run */
+    int mismatch_run[2];    /* samples the robot lagged the model in a row */
+    int lagging_now[2];     /* it lags in this sample: learn nothing from it */
+    int keepup_run[2];      /* samples the robot kept up at the limit */
+    double run_peak[2];     /* fastest averaged acceleration in the run */
+    int closing_hits[2];    /* ramp ends closed at a constant rate, recently */
+    int closing_age[2];     /* samples since the last of them */
+    double closing_peak[2]; /* fastest of their steps / T0 */
     /* delay estimator: for each candidate delay j, the firmware model's
      * v(k-1) under j and a one-parameter lag model dx = b (v - x) */
     double cand_applied[NASMC_MAX_DELAY_STEPS + 1][2];

@@ -27,6 +27,11 @@
  * within DETECT_CLOSING_FLAT while step / gap changed by DETECT_CLOSING_GAP. */
 #define DETECT_CLOSING_FLAT 0.2
 #define DETECT_CLOSING_GAP 1.3
+/* closing_at_a_ramp() holds only at the ends of a ramp, a sample or two
+ * each: CLOSING_HITS of them within CLOSING_MEMORY samples of each other
+ * lower the limit. */
+#define CLOSING_HITS 2
+#define CLOSING_MEMORY 20
 /* The limit in effect never drops below this share of max_accel. */
 #define DETECT_FLOOR 0.3
 /* Samples of pushing at the limit with the robot keeping up before the
@@ -82,7 +87,7 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
     int i;
     for (i = 0; i < 2; ++i) {
         fw->accel_limit[i] = c->settings.max_accel[i];
-        fw->mismatch_run[i] = fw->keepup_run[i] = 0;
+        fw->mismatch_run[i] = fw->keepup_run[i] = fw->closing_hits[i] = 0;
         fw->run_peak[i] = 0.0;
     }
     if (c->settings.delay_steps != NASMC_DELAY_AUTO) fw->delay = c->settings.delay_steps;
@@ -144,7 +149,7 @@ void nasmc_firmware_stopped(nasmc_controller *c)
     fw->resync = 1;
     for (i = 0; i < 2; ++i) {
         fw->quiet[i] = NASMC_MAX_DELAY_STEPS + NASMC_DETECT_WINDOW + 2;
-        fw->mismatch_run[i] = fw->keepup_run[i] = 0;
+        fw->mismatch_run[i] = fw->keepup_run[i] = fw->closing_hits[i] = 0;
     }
 }
 
@@ -175,7 +180,7 @@ static void push_history(nasmc_firmware_state *fw, const double x[2])
  * takes many): the robot closes the gap to the command by the same step
  * every sample, as a ramp does, while a first-order robot closes the same
  * share of it. Compares the two halves of the window. */
-static int closing_at_a_ramp(const nasmc_controller *c, int i)
+static int closing_at_a_ramp(const nasmc_controller *c, int i, double *rate)
 {
     const nasmc_settings *s = &c->settings;
     const nasmc_firmware_state *fw = &c->state.fw;
@@ -201,7 +206,50 @@ static int closing_at_a_ramp(const nasmc_controller *c, int i)
     if (fabs(gap_late - gap_early) < 2.0 * dx_high) return 0;
     r_late = fabs(dx_late / gap_late);
     r_early = fabs(dx_early / gap_early);
+    *rate = dx_high / s->t0;
     return fmax(r_late, r_early) >= DETECT_CLOSING_GAP * fmin(r_late, r_early);
+}
+
+/* No longer delay explains the robot better than the one in effect: with
+ * the estimate short, the model's command leads the robot's and its gap
+ * looks closed at a ramp. */
+static int delay_not_short(const nasmc_controller *c)
+{
+    const nasmc_firmware_state *fw = &c->state.fw;
+    int j;
+    for (j = fw->delay + 1; j <= NASMC_MAX_DELAY_STEPS; ++j)
+        if (fw->cand_residual[j] < fw->cand_residual[fw->delay]) return 0;
+    return 1;
+}
+
+/* The robot showed a limit below the one in effect: observed, floored. */
+static void lower_limit(nasmc_controller *c, int i, double observed)
+{
+    const nasmc_settings *s = &c->settings;
+    nasmc_firmware_state *fw = &c->state.fw;
+    const double floor = detect_floor(s, i);
+    const double lowered = observed > floor ? observed : floor;
+    const double step = lowered * s->t0;
+    double restart = fw->v_hist[NASMC_DETECT_WINDOW][i];
+    int j;
+    if (!(lowered < fw->accel_limit[i])) return;
+    /* where the firmware's setpoint is if the new limit held over the
+     * window: the measured speed on a robot that follows its firmware,
+     * ahead of it on one that lags by its own inertia */
+    for (j = NASMC_DETECT_WINDOW - 1; j >= 0; --j)
+        restart = nasmc_clamp(fw->v_hist[j][i], restart - step, restart + step);
+    fw->accel_limit[i] = lowered;
+    fw->applied[i] = restart;
+    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) {
+        fw->cand_applied[j][i] = restart;
+        /* the delay candidates were judged under the old limit, where a
+         * longer delay mimics a slower ramp */
+        fw->cand_residual[j] = 0.0;
+    }
+    fw->candidate_count = 0;
+    if (fw->quiet[i] < NASMC_DETECT_WINDOW + 1) fw->quiet[i] = NASMC_DETECT_WINDOW + 1;
+    fw->mismatch_run[i] = 0;
+    fw->closing_hits[i] = 0;
 }
 
 /* Compares how fast the measured speed moves with how fast the model's
@@ -231,7 +279,8 @@ static void detect_limits(nasmc_controller *c)
          * own angular lag (theta2) shapes it as much as a limit would; on
          * pentagon_load_firmware the test lowered the loaded robot's
          * angular limit to the floor, 1.5 rad/s^2 against its 1.745 */
-        const int closing = i == 0 && closing_at_a_ramp(c, i);
+        double closing_rate = 0.0;
+        const int closing = i == 0 && closing_at_a_ramp(c, i, &closing_rate);
         const int lagging = (ramping && a_meas * a_cmd >= 0.0 &&
                              fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
                             closing;
@@ -243,38 +292,27 @@ static void detect_limits(nasmc_controller *c)
         if (lagging) {
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
                 fw->run_peak[i] = fabs(a_meas);
-            if (++fw->mismatch_run[i] >= DETECT_RUN) {
-                const double floor = detect_floor(s, i);
-                const double observed = DETECT_MARGIN * fw->run_peak[i];
-                const double lowered = observed > floor ? observed : floor;
-                if (lowered < limit) {
-                    /* the model ramped faster than the robot: its applied
-                     * command has run away from the firmware's, which the
-                     * measured speed shows best */
-                    int j;
-                    fw->accel_limit[i] = lowered;
-                    fw->applied[i] = fw->x_hist[0][i];
-                    for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j) {
-                        fw->cand_applied[j][i] = fw->x_hist[0][i];
-                        fw->sent[j][i] = fw->x_hist[0][i];
-                        /* the delay candidates were judged under the old
-                         * limit, where a longer delay mimics a slower ramp */
-                        fw->cand_residual[j] = 0.0;
-                    }
-                    fw->candidate_count = 0;
-                    if (fw->quiet[i] < NASMC_DETECT_WINDOW + 1)
-                        fw->quiet[i] = NASMC_DETECT_WINDOW + 1;
-                }
-                fw->mismatch_run[i] = 0;
-            }
+            if (++fw->mismatch_run[i] >= DETECT_RUN)
+                lower_limit(c, i, DETECT_MARGIN * fw->run_peak[i]);
         } else {
             fw->mismatch_run[i] = 0;
+        }
+        if (closing && delay_not_short(c)) {
+            if (fw->closing_hits[i] == 0 || closing_rate > fw->closing_peak[i])
+                fw->closing_peak[i] = closing_rate;
+            fw->closing_hits[i]++;
+            fw->closing_age[i] = 0;
+            if (fw->closing_hits[i] >= CLOSING_HITS)
+                lower_limit(c, i, DETECT_MARGIN * fw->closing_peak[i]);
+        } else if (fw->closing_hits[i] > 0 && ++fw->closing_age[i] > CLOSING_MEMORY) {
+            fw->closing_hits[i] = 0;
         }
         fw->keepup_run[i] = keeping_up ? fw->keepup_run[i] + 1 : 0;
         if (fw->keepup_run[i] >= KEEPUP_RUN && limit < s->max_accel[i]) {
             const double raised = DETECT_RAISE * limit;
             fw->accel_limit[i] = raised < s->max_accel[i] ? raised : s->max_accel[i];
             fw->keepup_run[i] = 0;
+            fw->closing_hits[i] = 0;
         }
     }
 }
