@@ -1,6 +1,7 @@
 // reference_eigen.cpp - see reference_eigen.hpp.
 #include "reference_eigen.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -367,6 +368,14 @@ const Output& NasmcReference::step(const nasmc_input& in) {
   sg << sgn(s(0), 0), sgn(s(1), 1);
   VectorXd u(2);
   const VectorXd e_p = x_ref - x;
+  // alpha in effect: with no delay, alpha (1 + (gain - 1) / (1 + (S /
+  // width)^2)), at most 1 / T0.
+  VectorXd alpha = alpha_;
+  for (int i = 0; i < 2 && no_delay_; ++i) {
+    const double r = s(i) / st_.alpha_near_width[i];
+    alpha(i) =
+        std::min(alpha_(i) * (1.0 + (st_.alpha_near_gain[i] - 1.0) / (1.0 + r * r)), 1.0 / t0);
+  }
   // The robust term serves the NA-SMC, the SMC and the oracle alike.
   VectorXd u_delta = zero2;
   if (st_.robust_enabled) {
@@ -374,7 +383,7 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       // (41)-(46): theta2 = (|alpha T0 S| + alpha0)^2,
       // theta1 = 2 |alpha T0 S| + 2 alpha0 + 2 |S|,
       // Delta = kappa (-theta2 + sqrt(theta1^2 - 4 theta2)) / 2, capped.
-      const double p = std::fabs(alpha_(i) * t0 * s(i));
+      const double p = std::fabs(alpha(i) * t0 * s(i));
       const double th2 = (p + st_.robust_alpha0) * (p + st_.robust_alpha0);
       const double th1 = 2.0 * p + 2.0 * st_.robust_alpha0 + 2.0 * std::fabs(s(i));
       double delta = 0.5 * (-th2 + std::sqrt(th1 * th1 - 4.0 * th2));
@@ -389,7 +398,7 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       if (st_.f_structure == NASMC_F_RELATIVE) f_hat += (VectorXd::Ones(2) - w_g_).cwiseProduct(x);
       const VectorXd delta_hat = w_delta_ * psi;
       const VectorXd v = -f_hat - delta_hat + x_ref_next - rho_.cwiseProduct(e) -
-                         alpha_.cwiseProduct(s) * t0 - eta_.cwiseProduct(sg) * t0 + u_delta;
+                         alpha.cwiseProduct(s) * t0 - eta_.cwiseProduct(sg) * t0 + u_delta;
       u = v.cwiseQuotient(w_g_);
       out_.f_hat = f_hat;
       out_.g_hat = w_g_;
@@ -403,7 +412,7 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       const VectorXd& kappa = st_.type == NASMC_SMC ? nominal_kappa_ : oracle_kappa_;
       const VectorXd f = dynamics_f(kappa, x);
       const VectorXd g = dynamics_g(kappa);
-      const VectorXd v = -f + x_ref_next - rho_.cwiseProduct(e) - alpha_.cwiseProduct(s) * t0 -
+      const VectorXd v = -f + x_ref_next - rho_.cwiseProduct(e) - alpha.cwiseProduct(s) * t0 -
                          eta_.cwiseProduct(sg) * t0 + u_delta;
       u = v.cwiseQuotient(g);
       out_.f_hat = f;

@@ -150,13 +150,18 @@ typedef struct {
     double governor_max_lag;  /* bound on the clock's lag [s], > 0 */
 
     /* Sliding surface and reaching law, (6)-(16). */
-    double lambda[2];         /* lambda_i of (6) [1/s], lambda T0 <= 1 */
-    double alpha[2];          /* alpha_i of A in (11) [1/s], 0 < alpha T0 <= 1: the
-                                 paper asks |alpha_i| <= 1, the discrete law needs
-                                 alpha T0 <= 1 */
-    double eta[2];            /* eta_i of (11) [m/s^2, rad/s^2] */
-    double boundary_layer[2]; /* 0: sign(S) as in the paper; > 0: S/phi
-                                 saturated at 1 inside |S| < phi */
+    double lambda[2];           /* lambda_i of (6) [1/s], lambda T0 <= 1 */
+    double alpha[2];            /* alpha_i of A in (11) [1/s], 0 < alpha T0 <= 1: the
+                                   paper asks |alpha_i| <= 1, the discrete law needs
+                                   alpha T0 <= 1 */
+    double alpha_near_gain[2];  /* [-], >= 1: with no command delay in effect,
+                                   alpha in effect is alpha (1 + (gain - 1) /
+                                   (1 + (S/width)^2)), never above 1/T0;
+                                   1 = alpha everywhere */
+    double alpha_near_width[2]; /* width of that region of S [m/s, rad/s], > 0 */
+    double eta[2];              /* eta_i of (11) [m/s^2, rad/s^2] */
+    double boundary_layer[2];   /* 0: sign(S) as in the paper; > 0: S/phi
+                                   saturated at 1 inside |S| < phi */
 
     /* Robust term (46). */
     int robust_enabled;

@@ -158,6 +158,16 @@ int nasmc_firmware_lagging(const nasmc_controller *c, int channel)
     return c->state.fw.lagging_now[channel];
 }
 
+int nasmc_firmware_no_delay(const nasmc_controller *c)
+{
+    const nasmc_firmware_state *fw = &c->state.fw;
+    int j;
+    if (fw->delay != 0) return 0;
+    for (j = 1; j <= NASMC_MAX_DELAY_STEPS; ++j)
+        if (!(fw->cand_residual[0] < fw->cand_residual[j])) return 0;
+    return 1;
+}
+
 static void push_history(nasmc_firmware_state *fw, const double x[2])
 {
     int j, i;
@@ -281,14 +291,15 @@ static void detect_limits(nasmc_controller *c)
          * angular limit to the floor, 1.5 rad/s^2 against its 1.745 */
         double closing_rate = 0.0;
         const int closing = i == 0 && closing_at_a_ramp(c, i, &closing_rate);
-        const int lagging = (ramping && a_meas * a_cmd >= 0.0 &&
-                             fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
-                            closing;
+        const int lagging =
+            ramping && a_meas * a_cmd >= 0.0 && fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat;
         /* the robot follows a ramp at the limit: the firmware may allow
          * more (one DETECT_MARGIN below the limit would fail this) */
         const int keeping_up = fabs(a_cmd) >= 0.9 * limit && fabs(a_meas) >= KEEPUP_SHARE * limit &&
                                a_meas * a_cmd > 0.0;
-        fw->lagging_now[i] = lagging || (ramping && a_meas * a_cmd < 0.0);
+        /* a closing sample teaches nothing either, but it lowers a limit
+         * only through its own count, under the delay guard */
+        fw->lagging_now[i] = lagging || closing || (ramping && a_meas * a_cmd < 0.0);
         if (lagging) {
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
                 fw->run_peak[i] = fabs(a_meas);

@@ -91,6 +91,8 @@ static void default_sliding(nasmc_settings *s)
     for (i = 0; i < 2; ++i) {
         s->lambda[i] = 1.66;
         s->alpha[i] = 2.0;
+        s->alpha_near_width[i] = 0.03;
+        s->alpha_near_gain[i] = 1.5;
         s->eta[i] = 0.01;
         s->boundary_layer[i] = 0.0;
         s->robust_max[i] = 0.05;
@@ -294,6 +296,12 @@ static nasmc_error validate_sliding(const nasmc_settings *s, nasmc_error_info *i
                 "sliding.lambda[%d] must be >= 0 with lambda*T0 <= 1 (got %g)", i, s->lambda[i]);
         REQUIRE(finite_positive(s->alpha[i]) && s->alpha[i] * s->t0 <= 1.0,
                 "sliding.alpha[%d] must be > 0 with alpha*T0 <= 1 (got %g)", i, s->alpha[i]);
+        REQUIRE(in_range(s->alpha_near_gain[i], 1.0, 1e3),
+                "sliding.alpha_near_gain[%d] must be in [1, 1e3] (got %g)", i,
+                s->alpha_near_gain[i]);
+        REQUIRE(finite_positive(s->alpha_near_width[i]) && s->alpha_near_width[i] <= 1e3,
+                "sliding.alpha_near_width[%d] must be in (0, 1e3] (got %g)", i,
+                s->alpha_near_width[i]);
         REQUIRE(in_range(s->eta[i], 0.0, 1e3), "sliding.eta[%d] must be in [0, 1e3] (got %g)", i,
                 s->eta[i]);
         REQUIRE(in_range(s->boundary_layer[i], 0.0, 1e3),

@@ -241,6 +241,22 @@ static void features(const nasmc_controller *c, const nasmc_step_context *ctx,
                           sbar, psi);
 }
 
+/* alpha_i of (11) in effect: near the surface and with no command delay
+ * the loop takes a faster reaching rate (a load step is then met within
+ * a few samples), while a corner's large S, or a delay, keeps alpha. A
+ * loop with d samples of delay stands a gain per sample of at most
+ * 2 sin(pi / (2 (2d + 1))): 2 at d = 0, 1 at d = 1. */
+static double reaching_rate(const nasmc_controller *c, int i, double s)
+{
+    const nasmc_settings *set = &c->settings;
+    const double r = s / set->alpha_near_width[i];
+    double alpha;
+    if (!nasmc_firmware_no_delay(c)) return set->alpha[i];
+    alpha = set->alpha[i] * (1.0 + (set->alpha_near_gain[i] - 1.0) / (1.0 + r * r));
+    /* alpha T0 = 1 already reaches the surface in one sample */
+    return alpha * set->t0 < 1.0 ? alpha : 1.0 / set->t0;
+}
+
 /* (16) with the estimates f_hat, g_hat, delta_hat of (17)-(19) (or the
  * known ones) and u_Delta of (46). */
 static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ctx,
@@ -252,13 +268,14 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
     for (i = 0; i < 2; ++i) {
         const double sv = ctx->s[i];
         const double sw = switching(sv, s->boundary_layer[i]);
+        const double alpha = reaching_rate(c, i, sv);
         double u_delta = 0.0, v;
         if (s->robust_enabled)
-            u_delta = -robust_delta(sv, s->alpha[i], s->t0, s->robust_alpha0, s->robust_gain,
+            u_delta = -robust_delta(sv, alpha, s->t0, s->robust_alpha0, s->robust_gain,
                                     s->robust_max[i]) *
                       sw;
         v = -f_hat[i] - delta_hat[i] + ctx->x_ref_next[i] - c->cache.rho[i] * ctx->e[i] -
-            s->alpha[i] * sv * s->t0 - s->eta[i] * s->t0 * sw + u_delta;
+            alpha * sv * s->t0 - s->eta[i] * s->t0 * sw + u_delta;
         u_raw[i] = v / g_hat[i];
         out->s[i] = sv;
         out->f_hat[i] = f_hat[i];

@@ -18,6 +18,14 @@ TEST(GainReconfigure, EveryFieldHasASetting) {
   EXPECT_TRUE(nasmc_node::unmatched_gain_keys().empty());
 }
 
+TEST(GainReconfigure, TheCfgDefaultsAreTheControllerDefaults) {
+  // rqt_reconfigure's "defaults" come from cfg/NasmcGains.cfg: they must
+  // be config/nasmc.yaml's, or resetting a gain changes the controller.
+  std::string changes;
+  nasmc_node::settings_with_gains(defaults(), nasmc::NasmcGainsConfig::__getDefault__(), &changes);
+  EXPECT_TRUE(changes.empty()) << "cfg defaults differ:" << changes;
+}
+
 TEST(GainReconfigure, RoundTripChangesNothing) {
   const nasmc_settings s = defaults();
   nasmc::NasmcGainsConfig config;
