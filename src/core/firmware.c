@@ -291,15 +291,18 @@ static void detect_limits(nasmc_controller *c)
          * angular limit to the floor, 1.5 rad/s^2 against its 1.745 */
         double closing_rate = 0.0;
         const int closing = i == 0 && closing_at_a_ramp(c, i, &closing_rate);
-        const int lagging =
-            ramping && a_meas * a_cmd >= 0.0 && fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat;
+        /* a closing sample counts in the run too, outside the delay guard:
+         * counting it only in its own hits lost on the sweep's seeds 1, 3
+         * and 4 (not told within 1.1x: 90.7 -> 90.3 %, 86.3 -> 86.0,
+         * 86.0 -> 85.7) */
+        const int lagging = (ramping && a_meas * a_cmd >= 0.0 &&
+                             fabs(a_meas) * DETECT_RATIO < fabs(a_cmd) && flat) ||
+                            closing;
         /* the robot follows a ramp at the limit: the firmware may allow
          * more (one DETECT_MARGIN below the limit would fail this) */
         const int keeping_up = fabs(a_cmd) >= 0.9 * limit && fabs(a_meas) >= KEEPUP_SHARE * limit &&
                                a_meas * a_cmd > 0.0;
-        /* a closing sample teaches nothing either, but it lowers a limit
-         * only through its own count, under the delay guard */
-        fw->lagging_now[i] = lagging || closing || (ramping && a_meas * a_cmd < 0.0);
+        fw->lagging_now[i] = lagging || (ramping && a_meas * a_cmd < 0.0);
         if (lagging) {
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
                 fw->run_peak[i] = fabs(a_meas);
