@@ -231,6 +231,26 @@ void NasmcReference::set_oracle_theta(const nasmc_theta& theta) {
   oracle_kappa_ = kappa_from_theta(th, st_.t0);
 }
 
+VectorXd NasmcReference::far_command(const VectorXd& v, const VectorXd& g, const VectorXd& x,
+                                     const VectorXd& s) const {
+  VectorXd u(2);
+  for (int i = 0; i < 2; ++i) {
+    const double r = s(i) / st_.far_width[i];
+    // the relative f_hat and the known models only
+    const bool relative = st_.type != NASMC_NASMC || st_.f_structure == NASMC_F_RELATIVE;
+    const double floor = relative ? st_.far_g_floor[i] : 0.0;
+    if (floor > g(i)) {
+      // u - x = (v - g x) / g_cmd: the speed change asked for, divided by
+      // g blended towards the floor as r^2 / (1 + r^2)
+      const double g_cmd = g(i) + (floor - g(i)) * r * r / (1.0 + r * r);
+      u(i) = x(i) + (v(i) - g(i) * x(i)) / g_cmd;
+    } else {
+      u(i) = v(i) / g(i);
+    }
+  }
+  return u;
+}
+
 double NasmcReference::sgn(double s, int i) const {
   const double phi = st_.boundary_layer[i];
   if (phi > 0) return clamp(s / phi, -1.0, 1.0);
@@ -399,7 +419,7 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       const VectorXd delta_hat = w_delta_ * psi;
       const VectorXd v = -f_hat - delta_hat + x_ref_next - rho_.cwiseProduct(e) -
                          alpha.cwiseProduct(s) * t0 - eta_.cwiseProduct(sg) * t0 + u_delta;
-      u = v.cwiseQuotient(w_g_);
+      u = far_command(v, w_g_, x, s);
       out_.f_hat = f_hat;
       out_.g_hat = w_g_;
       out_.delta_hat = delta_hat;
@@ -414,7 +434,7 @@ const Output& NasmcReference::step(const nasmc_input& in) {
       const VectorXd g = dynamics_g(kappa);
       const VectorXd v = -f + x_ref_next - rho_.cwiseProduct(e) - alpha.cwiseProduct(s) * t0 -
                          eta_.cwiseProduct(sg) * t0 + u_delta;
-      u = v.cwiseQuotient(g);
+      u = far_command(v, g, x, s);
       out_.f_hat = f;
       out_.g_hat = g;
       out_.u_delta = u_delta;

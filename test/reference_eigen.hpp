@@ -105,6 +105,9 @@ class NasmcReference {
 
  private:
   double sgn(double s, int i) const;
+  // (16)'s division by g: g near S = 0, at least far_g_floor far from it.
+  VectorXd far_command(const VectorXd& v, const VectorXd& g, const VectorXd& x,
+                       const VectorXd& s) const;
 
   nasmc_settings st_;
   Rbf rbf_f_, rbf_d_;

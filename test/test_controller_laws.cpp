@@ -206,6 +206,48 @@ TEST(ControllerStep, TheFasterRateNearTheSurfaceActsOnlyWithoutDelay) {
   EXPECT_EQ(at_one.first, 0.0);
 }
 
+TEST(ControllerStep, FarFromTheSurfaceASluggishRobotIsPushedAsIfFaster) {
+  // The oracle on a robot twice as heavy as the P2 (g = T0/theta1 about
+  // 0.16, below far_g_floor 0.3), one step from rest: with the floor off
+  // the command is (16) as printed; with it, the speed change asked for
+  // (u - x, x = 0 at rest) is divided by g_cmd = g + (0.3 - g) r^2 /
+  // (1 + r^2), r = S / far_width, instead of g. A robot above the floor
+  // gets (16) as printed either way.
+  auto first_step = [](double theta1_scale, double floor, double ref_speed) {
+    nasmc_settings s = default_settings(NASMC_ORACLE);
+    s.oracle_theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
+    s.oracle_theta.theta[0] *= theta1_scale;
+    s.far_g_floor[0] = floor;
+    s.max_accel[0] = s.max_accel[1] = 100.0;  // nothing clipped
+    s.max_speed[0] = s.max_speed[1] = 100.0;
+    nasmc_controller c = make_controller(s);
+    nasmc_input in;
+    std::memset(&in, 0, sizeof in);
+    in.pose[0] = -kA;
+    in.ref[1][0] = ref_speed * kT0;
+    in.ref[2][0] = 2.0 * ref_speed * kT0;
+    nasmc_output out;
+    nasmc_controller_step(&c, &in, &out);
+    EXPECT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED), 0u);
+    return out;
+  };
+  const nasmc_settings s = default_settings(NASMC_ORACLE);
+  const nasmc_output plain = first_step(2.0, 0.0, 0.3), floored = first_step(2.0, 0.3, 0.3);
+  const double g = plain.g_hat[0];
+  ASSERT_LT(g, 0.2);
+  ASSERT_GT(std::fabs(plain.s[0]), s.far_width[0]);  // far: S about -0.3
+  const double r = plain.s[0] / s.far_width[0];
+  const double g_cmd = g + (0.3 - g) * r * r / (1.0 + r * r);
+  EXPECT_NEAR(floored.u[0], plain.u[0] * g / g_cmd, 1e-12);
+  EXPECT_LT(floored.u[0], 0.7 * plain.u[0]);
+  // a robot faster than the floor (the P2 as it is, g about 0.33)
+  EXPECT_EQ(first_step(1.0, 0.3, 0.3).u[0], first_step(1.0, 0.0, 0.3).u[0]);
+  // near the surface the floor hardly acts: a 0.01 m/s reference
+  const nasmc_output near_plain = first_step(2.0, 0.0, 0.01);
+  const nasmc_output near_floored = first_step(2.0, 0.3, 0.01);
+  EXPECT_NEAR(near_floored.u[0], near_plain.u[0], 0.02 * std::fabs(near_plain.u[0]));
+}
+
 // One least squares step by hand: P = p0 I, weights zero, so
 //   K = p0 q / (mu + p0 |q|^2),  [W_fi, g_hat_i] = g_init e_6 + K r,
 //   P' = (p0 I - p0^2 q q^T / (mu + p0 |q|^2)) / mu.

@@ -159,6 +159,13 @@ typedef struct {
                                    (1 + (S/width)^2)), never above 1/T0;
                                    1 = alpha everywhere */
     double alpha_near_width[2]; /* width of that region of S [m/s, rad/s], > 0 */
+    double far_g_floor[2];      /* [-], >= 0: far from the surface the command
+                                   divides the speed change it asks for by
+                                   g_hat + (max(g_hat, floor) - g_hat)
+                                   r^2 / (1 + r^2), r = S/far_width, in place of
+                                   g_hat (16): a robot slower than the floor is
+                                   pushed as if it were that fast; 0 = off */
+    double far_width[2];        /* [m/s, rad/s], > 0 */
     double eta[2];              /* eta_i of (11) [m/s^2, rad/s^2] */
     double boundary_layer[2];   /* 0: sign(S) as in the paper; > 0: S/phi
                                    saturated at 1 inside |S| < phi */

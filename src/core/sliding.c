@@ -257,6 +257,22 @@ static double reaching_rate(const nasmc_controller *c, int i, double s)
     return alpha * set->t0 < 1.0 ? alpha : 1.0 / set->t0;
 }
 
+/* The g that (16) divides by: g_hat near the surface, at least
+ * far_g_floor far from it. A sluggish robot (g_hat small) asked for a
+ * large change, at a corner or after a load step, would be sent 1/g_hat
+ * times it, into the rate and speed limits, and the loop would cycle
+ * between them; pushed as if it were as fast as the floor, it closes the
+ * gap a little later and without that. v - g_hat x is the change asked
+ * for where the model is x(k+1) = (1 - g) x + g u + ...: the relative
+ * f_hat and the known models; the other forms of f_hat keep (16). */
+static double command_gain(const nasmc_settings *s, int i, double surface, double g)
+{
+    const double r = surface / s->far_width[i];
+    if (s->type == NASMC_NASMC && s->f_structure != NASMC_F_RELATIVE) return g;
+    if (!(s->far_g_floor[i] > g)) return g;
+    return g + (s->far_g_floor[i] - g) * (r * r / (1.0 + r * r));
+}
+
 /* (16) with the estimates f_hat, g_hat, delta_hat of (17)-(19) (or the
  * known ones) and u_Delta of (46). */
 static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ctx,
@@ -276,7 +292,12 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
                       sw;
         v = -f_hat[i] - delta_hat[i] + ctx->x_ref_next[i] - c->cache.rho[i] * ctx->e[i] -
             alpha * sv * s->t0 - s->eta[i] * s->t0 * sw + u_delta;
-        u_raw[i] = v / g_hat[i];
+        {
+            const double g_cmd = command_gain(s, i, sv, g_hat[i]);
+            /* v - g_hat x is the change of speed (16) asks for */
+            u_raw[i] =
+                g_cmd > g_hat[i] ? ctx->x[i] + (v - g_hat[i] * ctx->x[i]) / g_cmd : v / g_hat[i];
+        }
         out->s[i] = sv;
         out->f_hat[i] = f_hat[i];
         out->g_hat[i] = g_hat[i];
