@@ -246,12 +246,11 @@ static void features(const nasmc_controller *c, const nasmc_step_context *ctx,
  * a few samples), while a corner's large S, or a delay, keeps alpha. A
  * loop with d samples of delay stands a gain per sample of at most
  * 2 sin(pi / (2 (2d + 1))): 2 at d = 0, 1 at d = 1. */
-static double reaching_rate(const nasmc_controller *c, int i, double s)
+static double reaching_rate(const nasmc_settings *set, int no_delay, int i, double s)
 {
-    const nasmc_settings *set = &c->settings;
     const double r = s / set->alpha_near_width[i];
     double alpha;
-    if (!nasmc_firmware_no_delay(c)) return set->alpha[i];
+    if (!no_delay) return set->alpha[i];
     alpha = set->alpha[i] * (1.0 + (set->alpha_near_gain[i] - 1.0) / (1.0 + r * r));
     /* alpha T0 = 1 already reaches the surface in one sample */
     return alpha * set->t0 < 1.0 ? alpha : 1.0 / set->t0;
@@ -280,11 +279,12 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
                          double u_raw[2], nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
+    const int no_delay = nasmc_firmware_no_delay(c);
     int i;
     for (i = 0; i < 2; ++i) {
         const double sv = ctx->s[i];
         const double sw = switching(sv, s->boundary_layer[i]);
-        const double alpha = reaching_rate(c, i, sv);
+        const double alpha = reaching_rate(s, no_delay, i, sv);
         double u_delta = 0.0, v;
         if (s->robust_enabled)
             u_delta = -robust_delta(sv, alpha, s->t0, s->robust_alpha0, s->robust_gain,
