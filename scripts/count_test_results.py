@@ -13,6 +13,20 @@ import sys
 import xml.etree.ElementTree as ET
 
 
+def reason(case, max_lines=25):
+    """The failure's message and the last lines of its text, for a CI log
+    that holds only this script's output."""
+    parts = []
+    for tag in ("failure", "error", "skipped"):
+        for node in case.findall(tag):
+            if node.get("message"):
+                parts.append(node.get("message").strip())
+            if node.text and node.text.strip():
+                parts.extend(node.text.strip().splitlines()[-max_lines:])
+    lines = [line for part in parts for line in part.splitlines()]
+    return "\n".join("   " + line for line in lines[-max_lines:])
+
+
 def main(argv):
     """argv: result folders, then optionally --also PASSED FAILED (counts of
     checks that write no XML, such as fuzz runs)."""
@@ -24,6 +38,7 @@ def main(argv):
         args = args[:i] + args[i + 3:]
     roots = [pathlib.Path(a) for a in args] or [pathlib.Path(".")]
     failures = []
+    reasons = []  # (case, why), printed before the summary
     files = sorted(f for root in roots for f in root.rglob("*.xml"))
     for path in files:
         try:
@@ -39,11 +54,16 @@ def main(argv):
             if bad or skipped:
                 failed += 1
                 failures.append(f"{path.name}: {name}" + (" (skipped)" if skipped else ""))
+                reasons.append((f"{path.name}: {name}", reason(case)))
             elif not path.name.startswith("rostest-"):
                 passed += 1
     if passed + failed == 0:
         failed = 1
         failures.append("no test results under " + ", ".join(map(str, roots)))
+    for name, why in reasons:
+        if why:
+            print(f"-- why {name} failed:")
+            print(why)
     for line in failures:
         print("FAILED:", line)
     print(f"{passed} passed, {failed} failed")

@@ -30,7 +30,7 @@ class SimFirmwareLimits(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.description = None
         cls.update = None
-        cls.speeds = []  # (wall time, linear speed)
+        cls.speeds = []  # (stamp [s], linear speed)
         rospy.Subscriber('/RosAria/parameter_descriptions', ConfigDescription,
                          cls.on_description)
         rospy.Subscriber('/RosAria/parameter_updates', Config, cls.on_update)
@@ -50,11 +50,11 @@ class SimFirmwareLimits(unittest.TestCase):
     @classmethod
     def on_pose(cls, msg):
         with cls.lock:
-            cls.speeds.append((time.time(), msg.twist.twist.linear.x))
+            cls.speeds.append((msg.header.stamp.to_sec(), msg.twist.twist.linear.x))
 
     def drive(self, speed, seconds):
-        """Sends speed for seconds (wall) at 20 Hz; the odometry speeds
-        received meanwhile."""
+        """Sends speed for seconds (wall) at 20 Hz; the (stamp, speed) of the
+        odometry received meanwhile."""
         with self.lock:
             first = len(self.speeds)
         end = time.time() + seconds
@@ -64,16 +64,40 @@ class SimFirmwareLimits(unittest.TestCase):
             self.cmd.publish(twist)
             time.sleep(0.05)
         with self.lock:
-            return [v for _, v in self.speeds[first:]]
+            return self.speeds[first:]
 
     @staticmethod
-    def ramp_speed(speeds, samples):
-        """The speed `samples` samples into the ramp from rest: counted from
-        the first sample that moves, so wall-clock jitter does not enter."""
-        moving = [k for k, v in enumerate(speeds) if v > 1e-9]
-        if not moving or moving[0] + samples - 1 >= len(speeds):
+    def ramp_speed(samples, count, t0=0.1):
+        """The speed `count` samples into the ramp from rest, counted from
+        the first sample that moves, by the samples' stamps: a late timer
+        makes the simulator step the samples it missed and publish only the
+        last. None when that sample, or one before it, was not published."""
+        # at rest the speed decays below 1e-6 (asserted); the ramp's first
+        # sample is above 5e-3
+        moving = [k for k, (_, v) in enumerate(samples) if v > 1e-3]
+        if not moving or moving[0] == 0:
             return None
-        return speeds[moving[0] + samples - 1]
+        start = moving[0]
+        # from the last sample at rest, so that the first one that moves
+        # is the ramp's first
+        index = [int(round((stamp - samples[start][0]) / t0))
+                 for stamp, _ in samples[start - 1:]]
+        if index[:count + 1] != list(range(-1, count)):
+            return None
+        return samples[start + count - 1][1]
+
+    def measure_ramp(self):
+        """Speed 10 samples (1 s) into a 0.6 m/s command from rest; a ramp
+        that lost a sample to a late timer is driven again."""
+        for _ in range(4):
+            self.drive(0.0, 4.0)
+            rest = self.drive(0.0, 1.0)
+            self.assertLess(abs(rest[-1][1]), 1e-6)
+            speed = self.ramp_speed(rest + self.drive(0.6, 1.5), 10)
+            if speed is not None:
+                return speed
+            print('a ramp lost a sample to a late timer; driving it again')
+        self.fail('four ramps from rest, each with a sample not published')
 
     def test_firmware_limits_as_rosaria_offers_them(self):
         self.assertTrue(wait_for(lambda: self.description is not None and
@@ -89,11 +113,8 @@ class SimFirmwareLimits(unittest.TestCase):
         self.assertEqual(0.0, rospy.get_param('/RosAria/trans_accel'))
         self.assertTrue(wait_for(lambda: len(self.speeds) > 5, 10))
 
-        # Speed 10 samples (1 s) into a 0.6 m/s command from rest: the
-        # firmware's ramp (0.3 m/s^2, then 0.5 m/s^2) through the robot's lag.
-        self.drive(0.0, 1.0)
-        slow = self.ramp_speed(self.drive(0.6, 1.5), 10)
-        self.drive(0.0, 4.0)
+        # The firmware's ramp (0.3 m/s^2, then 0.5 m/s^2) through the robot's lag.
+        slow = self.measure_ramp()
         client = dynamic_reconfigure.client.Client('/RosAria', timeout=15)
         client.update_configuration({'trans_accel': 0.5})
         self.assertTrue(wait_for(
@@ -102,11 +123,8 @@ class SimFirmwareLimits(unittest.TestCase):
         client.update_configuration({'trans_accel': 0.0})
         self.assertTrue(wait_for(
             lambda: doubles(self.update)['trans_accel'] == 0.0, 10))
-        self.assertLess(abs(self.drive(0.0, 1.0)[-1]), 1e-6)
-        fast = self.ramp_speed(self.drive(0.6, 1.5), 10)
+        fast = self.measure_ramp()
         self.drive(0.0, 0.5)
-        self.assertIsNotNone(slow)
-        self.assertIsNotNone(fast)
         print('speed 10 samples into a 0.6 m/s command: %.4f m/s at 0.3 m/s^2, '
               '%.4f m/s at 0.5 m/s^2' % (slow, fast))
         sys.stdout.flush()

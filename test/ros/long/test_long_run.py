@@ -3,11 +3,13 @@
 simulated robot (pioneer_sim_node as RosAria, owning /clock), telemetry on.
 
 Asserts: the node's resident memory (VmRSS) after the first 5 simulated
-minutes grows by less than 1 MiB to the end; the simulation ran at
-~min_real_time_factor or faster; tracking holds to the end (RMS position
-error of each complete 10-minute window after the first under ~rms_bound, no
-supervisor stop, the node running at the end); the travelled path stays
-within ~travelled_path_max poses."""
+minutes grows by less than 1 MiB to the end; tracking holds to the end (RMS
+position error of each complete 10-minute window after the first under
+~rms_bound, no supervisor stop, the node running at the end); the travelled
+path stays within ~travelled_path_max poses. The simulator waits for each
+command, so a slow machine slows the run without changing it: the real-time
+factor reached is logged, not asserted (a shared machine's speed is no
+verdict); the run must end within ~max_wall seconds."""
 import math
 import os
 import sys
@@ -71,7 +73,7 @@ class LongRun(unittest.TestCase):
         duration = float(rospy.get_param('~duration', 7200.0))
         warmup = float(rospy.get_param('~warmup', 300.0))
         factor = float(rospy.get_param('~real_time_factor', 60.0))
-        min_factor = float(rospy.get_param('~min_real_time_factor', 40.0))
+        max_wall = float(rospy.get_param('~max_wall', 600.0))
         bound = float(rospy.get_param('~rms_bound', 0.03))
         path_max = int(rospy.get_param('/nasmc_node/travelled_path_max', 4000))
         sim = faultlib.start_simulator('RosAria', {
@@ -88,8 +90,7 @@ class LongRun(unittest.TestCase):
             wall_start, sim_start = time.time(), self.sim_time()
             rss_max = rss_start
             samples = []
-            limit = (duration - warmup) / min_factor * 1.5 + 60
-            deadline = time.time() + limit
+            deadline = time.time() + max_wall
             while self.sim_time() < duration and time.time() < deadline and node.alive():
                 time.sleep(1.0)
                 rss = rss_kib(node.proc.pid)
@@ -107,7 +108,6 @@ class LongRun(unittest.TestCase):
                       achieved, rss_start, warmup, rss_end, rss_max)
         self.assertGreaterEqual(reached, duration, 'stopped at %.0f s:\n%s'
                                 % (reached, node.text()[-3000:]))
-        self.assertGreaterEqual(achieved, min_factor)
         rospy.loginfo('long run: VmRSS [KiB] by simulated time: %s', samples[::20])
         self.assertLess(rss_max - rss_start, 1024,
                         'VmRSS grew from %d KiB: %s' % (rss_start, samples[::60]))
