@@ -52,12 +52,17 @@ sliding:                   # surface (6)-(7) and reaching law (11)
                            # samples, while a corner's large S keeps alpha. 1 = alpha everywhere
                            # (chosen on the sweep's seed 1; a delay of 1 gained nothing there)
   alpha_near_width: [0.03, 0.03] # [m/s, rad/s]: |S| at which half of that extra rate is left
-  far_g_floor: [0.0, 0.3]  # [-], >= 0: far from S = 0 the command divides the speed change it asks for
+  far_g_floor: [0.3, 0.3]  # [-], >= 0: far from S = 0 the command divides the speed change it asks for
                            # by g_hat raised towards this (a robot closing less than 30 % of its gap
                            # per sample is pushed as if it closed 30 %), so a heavy robot at a corner
-                           # is not sent 1/g_hat times the change, into its limits. 0 = off. Angular
-                           # only: on the linear channel the softer push on a slow robot looks like
-                           # a firmware limit to the detector (chosen on the sweep's seed 1)
+                           # is not sent 1/g_hat times the change, into its limits. 0 = off. The
+                           # linear floor waits until the limit detector has put the linear limit to
+                           # the test (a ramp followed, or the limit lowered or raised): a softer push
+                           # hides a firmware limit (chosen on the sweep's seed 1)
+  far_g_max_ratio: [1.5, 0.0] # [-], 0 or >= 1: that floor is at most this many times g_hat (0 = no
+                           # cap): a loaded robot at g_hat 0.1 pushed as if at 0.3 never closed S on
+                           # the linear channel, where the detector then took its lag for a limit
+                           # (the cap on the angular channel too lost on the sweep's seeds 1, 3, 4)
   far_width: [0.1, 0.1]    # [m/s, rad/s]: |S| at which half of that floor is in effect
   eta: [0.01, 0.01]        # eta_i [m/s^2, rad/s^2]: eta T0 sign(S) term
   boundary_layer: [0.0, 0.0] # [m/s, rad/s]; 0 = sign(S) as in the paper, > 0 = S/phi saturated

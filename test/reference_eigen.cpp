@@ -238,7 +238,11 @@ VectorXd NasmcReference::far_command(const VectorXd& v, const VectorXd& g, const
     const double r = s(i) / st_.far_width[i];
     // the relative f_hat and the known models only
     const bool relative = st_.type != NASMC_NASMC || st_.f_structure == NASMC_F_RELATIVE;
-    const double floor = relative ? st_.far_g_floor[i] : 0.0;
+    const bool waits = i == 0 && st_.detect_limits && !linear_limit_judged_;
+    double floor = relative && !waits ? st_.far_g_floor[i] : 0.0;
+    // at most far_g_max_ratio g where that cap is set
+    const double ratio = st_.far_g_max_ratio[i];
+    if (ratio > 0.0) floor = std::min(floor, ratio * g(i));
     if (floor > g(i)) {
       // u - x = (v - g x) / g_cmd: the speed change asked for, divided by
       // g blended towards the floor as r^2 / (1 + r^2)

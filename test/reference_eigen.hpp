@@ -93,6 +93,9 @@ class NasmcReference {
   // core's delay estimate decides it (delay 0 and no longer delay fitting
   // as well), which this reference does not model.
   void set_no_delay(bool no_delay) { no_delay_ = no_delay; }
+  // Whether the core's limit detector has put the linear limit in effect
+  // to the test: until then the linear command keeps (16)'s division by g.
+  void set_linear_limit_judged(bool judged) { linear_limit_judged_ = judged; }
 
   // Learning state (same meaning as nasmc_state).
   const MatrixXd& w_f() const { return w_f_; }          // 2 x m
@@ -120,6 +123,7 @@ class NasmcReference {
   VectorXd e_p_prev_;
   Eigen::VectorXi clipped_prev_;
   bool no_delay_ = false;
+  bool linear_limit_judged_ = false;
   // Firmware model with the delay fixed at 0 and the limit detector off:
   // u_prev_ is then v(k-1), the command the firmware applied; quiet_
   // counts the samples before a channel learns again.

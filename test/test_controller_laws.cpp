@@ -212,15 +212,22 @@ TEST(ControllerStep, FarFromTheSurfaceASluggishRobotIsPushedAsIfFaster) {
   // the command is (16) as printed; with it, the speed change asked for
   // (u - x, x = 0 at rest) is divided by g_cmd = g + (0.3 - g) r^2 /
   // (1 + r^2), r = S / far_width, instead of g. A robot above the floor
-  // gets (16) as printed either way.
-  auto first_step = [](double theta1_scale, double floor, double ref_speed) {
+  // gets (16) as printed either way. On the linear channel the floor waits
+  // until the limit detector has put the limit in effect to the test
+  // (limit_judged): until then (16) as printed. far_g_max_ratio caps the
+  // floor at that many times g (0 here but where the test says).
+  auto first_step = [](double theta1_scale, double floor, double ref_speed, bool judged = true,
+                       bool detect = false, double ratio = 0.0) {
     nasmc_settings s = default_settings(NASMC_ORACLE);
     s.oracle_theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
     s.oracle_theta.theta[0] *= theta1_scale;
     s.far_g_floor[0] = floor;
+    s.detect_limits = detect;
+    s.far_g_max_ratio[0] = ratio;
     s.max_accel[0] = s.max_accel[1] = 100.0;  // nothing clipped
     s.max_speed[0] = s.max_speed[1] = 100.0;
     nasmc_controller c = make_controller(s);
+    c.state.fw.limit_judged[0] = judged;
     nasmc_input in;
     std::memset(&in, 0, sizeof in);
     in.pose[0] = -kA;
@@ -246,6 +253,15 @@ TEST(ControllerStep, FarFromTheSurfaceASluggishRobotIsPushedAsIfFaster) {
   const nasmc_output near_plain = first_step(2.0, 0.0, 0.01);
   const nasmc_output near_floored = first_step(2.0, 0.3, 0.01);
   EXPECT_NEAR(near_floored.u[0], near_plain.u[0], 0.02 * std::fabs(near_plain.u[0]));
+  // a linear limit not yet put to the test: (16) as printed, unless the
+  // detector is off (the configured limit is then the one in effect)
+  EXPECT_EQ(first_step(2.0, 0.3, 0.3, false, true).u[0], first_step(2.0, 0.0, 0.3).u[0]);
+  EXPECT_EQ(first_step(2.0, 0.3, 0.3, true, true).u[0], floored.u[0]);
+  EXPECT_EQ(first_step(2.0, 0.3, 0.3, false, false).u[0], floored.u[0]);
+  // the cap: at 1.5 g (0.24) below the floor, the floor in effect is 1.5 g
+  const double g_capped = g + (1.5 * g - g) * r * r / (1.0 + r * r);
+  EXPECT_NEAR(first_step(2.0, 0.3, 0.3, true, false, 1.5).u[0], plain.u[0] * g / g_capped, 1e-12);
+  EXPECT_EQ(first_step(2.0, 0.3, 0.3, true, false, 3.0).u[0], floored.u[0]);
 }
 
 // One least squares step by hand: P = p0 I, weights zero, so

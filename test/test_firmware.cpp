@@ -128,6 +128,35 @@ TEST(LimitDetector, FindsALimitFromAGapClosedAtAConstantRate) {
   }
 }
 
+// The limit detector judges the linear limit in effect once the robot has
+// followed a ramp of the model's command as a lag does, DETECT_RUN (5)
+// samples in a row, or once it lowers or raises the limit; a new
+// configured limit is judged afresh. On the P2 at the 1.0 m/s^2 it was
+// told, the start of the pentagon at 0.4 m/s shows it within 2 s (9
+// samples measured); at 0.2 m/s no ramp of 30 s is steep enough, and the
+// linear command keeps (16) as printed.
+TEST(LimitDetector, JudgesTheLinearLimitAtTheFirstRampsAndAfreshOnANewLimit) {
+  const nasmc_settings s = controller_defaults();
+  const nasmc_plant_settings ps = robot(NASMC_ROBOT_P2_WITH_COMPUTER, 1.0, 5.0, 0);
+  ClosedLoop run(s, ps, pentagon(0.4));
+  EXPECT_EQ(run.ctl.state.fw.limit_judged[0], 0);
+  long judged_at = -1;
+  run.steps(300, [&](long k, const nasmc_output&) {
+    if (judged_at < 0 && run.ctl.state.fw.limit_judged[0]) judged_at = k;
+  });
+  ASSERT_GE(judged_at, 0);
+  EXPECT_LE(judged_at, 20);
+  ClosedLoop slow(s, ps, pentagon(0.2));
+  slow.steps(300, nullptr);
+  EXPECT_EQ(slow.ctl.state.fw.limit_judged[0], 0);
+  EXPECT_EQ(run.ctl.state.fw.accel_limit[0], s.max_accel[0]);  // judged, not lowered
+  nasmc_settings lower = run.ctl.settings;
+  lower.max_accel[0] = 0.5;
+  ASSERT_EQ(nasmc_controller_set_limits(&run.ctl, lower.max_speed, lower.max_accel, nullptr),
+            NASMC_OK);
+  EXPECT_EQ(run.ctl.state.fw.limit_judged[0], 0);
+}
+
 // A robot whose firmware allows what the controller assumes keeps that
 // limit, on every identified robot, with a speed bias, slip and a load
 // change that make its speeds lag its commands.

@@ -164,7 +164,14 @@ typedef struct {
                                    g_hat + (max(g_hat, floor) - g_hat)
                                    r^2 / (1 + r^2), r = S/far_width, in place of
                                    g_hat (16): a robot slower than the floor is
-                                   pushed as if it were that fast; 0 = off */
+                                   pushed as if it were that fast; 0 = off.
+                                   Linear: only once the limit detector has
+                                   judged the limit (fw.limit_judged), since a
+                                   softer push hides a firmware limit */
+    double far_g_max_ratio[2];  /* [-], 0 or >= 1: the floor in effect is at
+                                   most this many times g_hat, so a robot far
+                                   slower than the floor is not pushed too
+                                   softly to close S; 0 = no such cap */
     double far_width[2];        /* [m/s, rad/s], > 0 */
     double eta[2];              /* eta_i of (11) [m/s^2, rad/s^2] */
     double boundary_layer[2];   /* 0: sign(S) as in the paper; > 0: S/phi
@@ -242,6 +249,8 @@ typedef struct {
     int mismatch_run[2];    /* samples the robot lagged the model in a row */
     int lagging_now[2];     /* it lags in this sample: learn nothing from it */
     int keepup_run[2];      /* samples the robot kept up at the limit */
+    int judged_run[2];      /* samples it followed a ramp of the model's command as a lag */
+    int limit_judged[2];    /* the limit in effect has been put to the test */
     double run_peak[2];     /* fastest averaged acceleration in the run */
     int closing_hits[2];    /* ramp ends closed at a constant rate, recently */
     int closing_age[2];     /* samples since the last of them */

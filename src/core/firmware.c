@@ -88,6 +88,7 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
     for (i = 0; i < 2; ++i) {
         fw->accel_limit[i] = c->settings.max_accel[i];
         fw->mismatch_run[i] = fw->keepup_run[i] = fw->closing_hits[i] = 0;
+        fw->judged_run[i] = fw->limit_judged[i] = 0;
         fw->run_peak[i] = 0.0;
     }
     if (c->settings.delay_steps != NASMC_DELAY_AUTO) fw->delay = c->settings.delay_steps;
@@ -156,6 +157,11 @@ void nasmc_firmware_stopped(nasmc_controller *c)
 int nasmc_firmware_lagging(const nasmc_controller *c, int channel)
 {
     return c->state.fw.lagging_now[channel];
+}
+
+int nasmc_firmware_limit_judged(const nasmc_controller *c, int channel)
+{
+    return c->state.fw.limit_judged[channel];
 }
 
 int nasmc_firmware_no_delay(const nasmc_controller *c)
@@ -260,6 +266,7 @@ static void lower_limit(nasmc_controller *c, int i, double observed)
     if (fw->quiet[i] < NASMC_DETECT_WINDOW + 1) fw->quiet[i] = NASMC_DETECT_WINDOW + 1;
     fw->mismatch_run[i] = 0;
     fw->closing_hits[i] = 0;
+    fw->limit_judged[i] = 1;
 }
 
 /* Compares how fast the measured speed moves with how fast the model's
@@ -321,6 +328,8 @@ static void detect_limits(nasmc_controller *c)
         } else if (fw->closing_hits[i] > 0 && ++fw->closing_age[i] > CLOSING_MEMORY) {
             fw->closing_hits[i] = 0;
         }
+        fw->judged_run[i] = ramping && !lagging && a_meas * a_cmd > 0.0 ? fw->judged_run[i] + 1 : 0;
+        if (fw->judged_run[i] >= DETECT_RUN) fw->limit_judged[i] = 1;
         fw->keepup_run[i] = keeping_up ? fw->keepup_run[i] + 1 : 0;
         if (fw->keepup_run[i] >= KEEPUP_RUN && limit < s->max_accel[i]) {
             const double raised = DETECT_RAISE * limit;

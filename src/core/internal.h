@@ -103,6 +103,7 @@ void nasmc_firmware_stopped(nasmc_controller *c);
 int nasmc_firmware_lagging(const nasmc_controller *c, int channel);
 /* Nonzero while the delay in effect is 0 and no longer delay explains the
  * robot as well: a robot made sluggish by a load looks delayed first. */
+int nasmc_firmware_limit_judged(const nasmc_controller *c, int channel);
 int nasmc_firmware_no_delay(const nasmc_controller *c);
 
 /* (14) with the reciprocals of scale and sigma^2 precomputed. */

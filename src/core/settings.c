@@ -93,7 +93,8 @@ static void default_sliding(nasmc_settings *s)
         s->alpha[i] = 2.0;
         s->alpha_near_width[i] = 0.03;
         s->alpha_near_gain[i] = 1.5;
-        s->far_g_floor[i] = i == 0 ? 0.0 : 0.3;
+        s->far_g_floor[i] = 0.3;
+        s->far_g_max_ratio[i] = i == 0 ? 1.5 : 0.0;
         s->far_width[i] = 0.1;
         s->eta[i] = 0.01;
         s->boundary_layer[i] = 0.0;
@@ -303,6 +304,9 @@ static nasmc_error validate_sliding(const nasmc_settings *s, nasmc_error_info *i
                 s->alpha_near_gain[i]);
         REQUIRE(in_range(s->far_g_floor[i], 0.0, 1e3),
                 "sliding.far_g_floor[%d] must be in [0, 1e3] (got %g)", i, s->far_g_floor[i]);
+        REQUIRE(s->far_g_max_ratio[i] == 0.0 || in_range(s->far_g_max_ratio[i], 1.0, 1e3),
+                "sliding.far_g_max_ratio[%d] must be 0 or in [1, 1e3] (got %g)", i,
+                s->far_g_max_ratio[i]);
         REQUIRE(finite_positive(s->far_width[i]) && s->far_width[i] <= 1e3,
                 "sliding.far_width[%d] must be in (0, 1e3] (got %g)", i, s->far_width[i]);
         REQUIRE(finite_positive(s->alpha_near_width[i]) && s->alpha_near_width[i] <= 1e3,

@@ -263,13 +263,25 @@ static double reaching_rate(const nasmc_settings *set, int no_delay, int i, doub
  * between them; pushed as if it were as fast as the floor, it closes the
  * gap a little later and without that. v - g_hat x is the change asked
  * for where the model is x(k+1) = (1 - g) x + g u + ...: the relative
- * f_hat and the known models; the other forms of f_hat keep (16). */
-static double command_gain(const nasmc_settings *s, int i, double surface, double g)
+ * f_hat and the known models; the other forms of f_hat keep (16).
+ * The linear channel waits until the limit detector has put the limit in
+ * effect to the test: a hidden firmware limit shows in the full ramps of
+ * (16), and a softer push hid the P2's 0.3 m/s^2 while g_hat, learning
+ * through the wrong limit, fell to a third of the robot's. The floor is
+ * at most far_g_max_ratio g_hat: a loaded robot at g 0.1 pushed as if at
+ * 0.3 (seed 3 case 54 of the sweep) never closed S, and the detector took
+ * its lag for a limit. */
+static double command_gain(const nasmc_controller *c, int i, double surface, double g)
 {
+    const nasmc_settings *s = &c->settings;
     const double r = surface / s->far_width[i];
+    double floor = s->far_g_floor[i];
     if (s->type == NASMC_NASMC && s->f_structure != NASMC_F_RELATIVE) return g;
-    if (!(s->far_g_floor[i] > g)) return g;
-    return g + (s->far_g_floor[i] - g) * (r * r / (1.0 + r * r));
+    if (i == 0 && s->detect_limits && !nasmc_firmware_limit_judged(c, i)) return g;
+    if (s->far_g_max_ratio[i] > 0.0 && floor > s->far_g_max_ratio[i] * g)
+        floor = s->far_g_max_ratio[i] * g;
+    if (!(floor > g)) return g;
+    return g + (floor - g) * (r * r / (1.0 + r * r));
 }
 
 /* (16) with the estimates f_hat, g_hat, delta_hat of (17)-(19) (or the
@@ -293,7 +305,7 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
         v = -f_hat[i] - delta_hat[i] + ctx->x_ref_next[i] - c->cache.rho[i] * ctx->e[i] -
             alpha * sv * s->t0 - s->eta[i] * s->t0 * sw + u_delta;
         {
-            const double g_cmd = command_gain(s, i, sv, g_hat[i]);
+            const double g_cmd = command_gain(c, i, sv, g_hat[i]);
             /* v - g_hat x is the change of speed (16) asks for */
             u_raw[i] =
                 g_cmd > g_hat[i] ? ctx->x[i] + (v - g_hat[i] * ctx->x[i]) / g_cmd : v / g_hat[i];
