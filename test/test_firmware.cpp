@@ -193,6 +193,7 @@ TEST(LimitDetector, RaisesTheLimitWhenTheRobotKeepsUp) {
   run.steps(1200, [&](long, const nasmc_output& out) { last = out; });
   EXPECT_GE(last.accel_limit[0], 0.2 * 1.1 * 1.1 - 1e-12);  // two raises at least
   EXPECT_LE(last.accel_limit[0], s.max_accel[0]);
+  EXPECT_EQ(run.ctl.state.fw.limit_judged[0], 1);
 }
 
 TEST(LimitDetector, OffKeepsTheConfiguredLimit) {

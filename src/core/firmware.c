@@ -334,6 +334,7 @@ static void detect_limits(nasmc_controller *c)
         if (fw->keepup_run[i] >= KEEPUP_RUN && limit < s->max_accel[i]) {
             const double raised = DETECT_RAISE * limit;
             fw->accel_limit[i] = raised < s->max_accel[i] ? raised : s->max_accel[i];
+            fw->limit_judged[i] = 1;
             fw->keepup_run[i] = 0;
             fw->closing_hits[i] = 0;
         }

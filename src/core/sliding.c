@@ -275,13 +275,13 @@ static double command_gain(const nasmc_controller *c, int i, double surface, dou
 {
     const nasmc_settings *s = &c->settings;
     const double r = surface / s->far_width[i];
-    double floor = s->far_g_floor[i];
+    double g_floor = s->far_g_floor[i];
     if (s->type == NASMC_NASMC && s->f_structure != NASMC_F_RELATIVE) return g;
     if (i == 0 && s->detect_limits && !nasmc_firmware_limit_judged(c, i)) return g;
-    if (s->far_g_max_ratio[i] > 0.0 && floor > s->far_g_max_ratio[i] * g)
-        floor = s->far_g_max_ratio[i] * g;
-    if (!(floor > g)) return g;
-    return g + (floor - g) * (r * r / (1.0 + r * r));
+    if (s->far_g_max_ratio[i] > 0.0 && g_floor > s->far_g_max_ratio[i] * g)
+        g_floor = s->far_g_max_ratio[i] * g;
+    if (!(g_floor > g)) return g;
+    return g + (g_floor - g) * (r * r / (1.0 + r * r));
 }
 
 /* (16) with the estimates f_hat, g_hat, delta_hat of (17)-(19) (or the

@@ -248,10 +248,12 @@ class NodeLifecycle(unittest.TestCase):
         path_pub = rospy.Publisher(ns + '/reference_trajectory', Path,
                                    queue_size=1, latch=True)
         try:
-            deadline = time.time() + 10
+            # the node's start-up, on a machine busy with other work, is
+            # not what this test is about: 30 s
+            deadline = time.time() + 30
             while time.time() < deadline and not drawn:
                 time.sleep(0.05)
-            self.assertTrue(drawn, 'no ~reference_path at start-up')
+            self.assertTrue(drawn, 'no ~reference_path within 30 s of start-up')
 
             def path(stamps):
                 msg = Path()
