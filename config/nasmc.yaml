@@ -47,7 +47,7 @@ sliding:                   # surface (6)-(7) and reaching law (11)
                            # with T0 = 1); with the robust term S(k+1) ~ (1 - alpha T0 -
                            # kappa sqrt(1 + 2 alpha T0)) S(k) = 0.68 S(k) here: slow enough for a
                            # delay of 3 samples and firmware ramps (chosen on the sweep's seed 1)
-  alpha_near_gain: 1.5     # [-], >= 1: with no command delay in effect, alpha near S = 0 is up to this
+  alpha_near_gain: 2.5     # [-], >= 1: with no command delay in effect, alpha near S = 0 is up to this
                            # many times alpha (alpha T0 at most 1): a load step is met within a few
                            # samples, while a corner's large S keeps alpha. 1 = alpha everywhere
                            # (chosen on the sweep's seed 1; a delay of 1 gained nothing there)
@@ -92,7 +92,7 @@ adaptation:                # (17)-(19), (28)-(30)
                            # speed closes in a sample; 1 (all of it) is above any Pioneer's T0/theta1
                            # (0.19-0.73), so the first commands are gentle and the rollout across the
                            # delay never overshoots the command; the fit brings it down within seconds
-  rls_forgetting: 0.96     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10; follows load changes
+  rls_forgetting: 0.98     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10 = 0.82; follows load changes
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
   leakage: 1.0e-5          # sigma in [0, 0.1]: Wf, Wdelta *= 1 - sigma after each update. The wide

@@ -12,7 +12,7 @@
 /* Tuned on the scenario matrix (bench/tracking), see config/nasmc.yaml. */
 #define ROBUST_GAIN 0.1
 #define RBF_F_WIDTH 3.0
-#define RLS_FORGETTING 0.96
+#define RLS_FORGETTING 0.98
 #define RLS_P0 27.0
 #define RLS_MAX_TRACE 1100.0
 #define LEAKAGE 1e-5
@@ -92,7 +92,7 @@ static void default_sliding(nasmc_settings *s)
         s->lambda[i] = 1.66;
         s->alpha[i] = 2.0;
         s->alpha_near_width[i] = 0.03;
-        s->alpha_near_gain[i] = 1.5;
+        s->alpha_near_gain[i] = 2.5;
         s->far_g_floor[i] = 0.3;
         s->far_g_max_ratio[i] = i == 0 ? 1.5 : 0.0;
         s->far_width[i] = 0.1;
