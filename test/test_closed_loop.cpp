@@ -121,6 +121,54 @@ TEST(ClosedLoop, FirmwareScenariosHoldThePath) {
   globfree(&g);
 }
 
+// The corner preview (kinematic.preview_gain, off by default). On smooth
+// paths the reference never changes its velocity faster than the limit
+// allows, so L stays 0 and every command is the same as without it. On the
+// firmware pentagon (0.3 m/s^2, 2 samples of delay) the turn starts before
+// the corner: measured 23.3 -> 8.6 mm; held here to half. L never reads
+// beyond the samples given and falls by at most one a sample.
+TEST(ClosedLoop, CornerPreviewLeavesSmoothPathsAloneAndEasesCorners) {
+  for (const char* name : {"circle", "lemniscate"}) {
+    const Scenario sc = nasmc::load_scenario(scenario_path(name));
+    nasmc_settings off = nasmc::settings_for_scenario(sc, "", NASMC_NASMC);
+    nasmc_settings on = off;
+    off.kinematic_preview_gain = 0.0;
+    on.kinematic_preview_gain = 0.5;
+    Recorder a, b;
+    nasmc::run_closed_loop(sc, off, &a);
+    nasmc::run_closed_loop(sc, on, &b);
+    ASSERT_EQ(a.records.size(), b.records.size()) << name;
+    for (std::size_t k = 0; k < a.records.size(); ++k) {
+      ASSERT_EQ(b.states[k].preview_steps, 0) << name << " step " << k;
+      ASSERT_EQ(a.records[k].output.u[0], b.records[k].output.u[0]) << name << " step " << k;
+      ASSERT_EQ(a.records[k].output.u[1], b.records[k].output.u[1]) << name << " step " << k;
+    }
+  }
+  const Scenario sc = nasmc::load_scenario(nasmc::default_config_dir() +
+                                           "/scenarios/firmware/pentagon_firmware_p3dx.yaml");
+  nasmc_settings off = nasmc::settings_for_scenario(sc, "", NASMC_NASMC);
+  nasmc_settings on = off;
+  off.kinematic_preview_gain = 0.0;
+  on.kinematic_preview_gain = 0.5;
+  Recorder rec;
+  const Metrics without = nasmc::run_closed_loop(sc, off, nullptr);
+  const Metrics with = nasmc::run_closed_loop(sc, on, &rec);
+  EXPECT_LT(with.rms_position_error_after_settle_m,
+            0.5 * without.rms_position_error_after_settle_m);
+  EXPECT_EQ(with.nonfinite_outputs, 0);
+  EXPECT_EQ(with.limit_violations, 0);
+  int most = 0, previous = 0;
+  for (const nasmc_state& st : rec.states) {
+    const int d = st.fw.delay;
+    EXPECT_GE(st.preview_steps, 0);
+    EXPECT_LE(st.preview_steps, NASMC_REF_SAMPLES - 3 - d);
+    EXPECT_GE(st.preview_steps, previous - 1);
+    previous = st.preview_steps;
+    most = std::max(most, st.preview_steps);
+  }
+  EXPECT_GT(most, 0);  // it acted
+}
+
 TEST(ClosedLoop, RunsRepeatExactlyForTheSameSeed) {
   const Scenario sc = nasmc::load_scenario(scenario_path("pentagon_disturbed"));
   const Metrics a = run(sc, NASMC_NASMC);

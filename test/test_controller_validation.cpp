@@ -3,6 +3,8 @@
 // NULL arguments, the PI's IMC tuning.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstring>
 #include <initializer_list>
 
@@ -63,6 +65,15 @@ TEST(ControllerInit, RefusesBadGains) {
   s = good;
   s.kinematic.saturation[0] = 0.0;
   expect_refused(s, {"saturation"}, "kinematic saturation 0");
+  s = good;
+  s.kinematic_preview_gain = -0.1;
+  expect_refused(s, {"preview_gain"}, "preview gain < 0");
+  s = good;
+  s.kinematic_preview_gain = 2.5;  // controller.h: in [0, 2]
+  expect_refused(s, {"preview_gain"}, "preview gain > 2");
+  s = good;
+  s.kinematic_preview_gain = std::nan("");
+  expect_refused(s, {"preview_gain"}, "preview gain NaN");
   s = good;
   s.alpha[0] = -1.0;
   expect_refused(s, {"alpha"}, "alpha < 0");

@@ -47,6 +47,10 @@ extern "C" {
 #define NASMC_DELAY_AUTO (-1) /* delay_steps: estimate it online */
 /* Reference samples an input can carry: r_ref(k) .. r_ref(k+d+2). */
 #define NASMC_REF_SAMPLES (NASMC_MAX_DELAY_STEPS + 3)
+/* Most samples the corner preview adds beyond a delay of d: the samples
+ * given, NASMC_REF_SAMPLES - 3 - d, so the reference is never
+ * extrapolated for it and the sweep's reach bound still holds. */
+#define NASMC_MAX_PREVIEW_STEPS NASMC_MAX_DELAY_STEPS
 
 typedef enum {
     NASMC_NASMC = 0,
@@ -128,6 +132,14 @@ typedef struct {
     /* ... and the speed loop's g = T0/theta1 they are meant for (the
      * model's g_hat, or its g): a slower robot scales them the same way */
     double kinematic_design_gain;
+    /* Corner preview (not in the paper): when the reference's velocity
+     * jumps faster than the linear limit in effect lets the robot follow
+     * (a corner, a stop), (3) is evaluated L samples further on, at the
+     * pose the robot would reach holding its predicted speeds, with
+     * L = round(preview_gain * jump / (accel_limit T0)), at most
+     * NASMC_MAX_PREVIEW_STEPS; L then falls by at most one a sample.
+     * 0 = off. [-], in [0, 2] */
+    double kinematic_preview_gain;
 
     /* Limits of the robot, applied to x_ref and to u. */
     double max_speed[2]; /* [m/s, rad/s] */
@@ -290,6 +302,7 @@ typedef struct {
     double reference_rate, reference_lag;
     double governor_error_prev;
     int governor_count;
+    int preview_steps; /* L of the corner preview at step k-1 */
 } nasmc_state;
 
 /* Constants init() derives from the settings, so that step() divides by

@@ -50,6 +50,10 @@ std::vector<Entry> loop_entries() {
       real("kinematic.design_gain", 1, "-",
            "speed-loop g = T0/theta1 the kinematic gains are for; a slower robot scales them down",
            [](nasmc_settings* s) { return &s->kinematic_design_gain; }),
+      real("kinematic.preview_gain", 1, "-",
+           "corner preview: (3) looks round(gain * velocity jump / (accel limit T0)) samples "
+           "further; 0 = off",
+           [](nasmc_settings* s) { return &s->kinematic_preview_gain; }),
       real("limits.max_speed", 2, "m/s, rad/s", "command and x_ref limits",
            [](nasmc_settings* s) { return s->max_speed; }),
       real("limits.max_accel", 2, "m/s^2, rad/s^2", "command rate limits",

@@ -442,8 +442,40 @@ static void roll_out(const nasmc_controller *c, const nasmc_law *law, int d,
     }
 }
 
+/* Corner preview: the samples L that (3) looks beyond the delay. The
+ * reference's largest change of velocity in one sample, over the samples
+ * given, against what the linear limit in effect lets the robot change in
+ * one: a smooth path gives L = 0, a corner the robot needs several
+ * samples for gives L > 0 from when it is in sight. L falls by one a
+ * sample once the corner is passed, so x_ref does not jump mid-turn. */
+static int preview_steps(nasmc_controller *c, const nasmc_input *in, int d)
+{
+    const nasmc_settings *s = &c->settings;
+    const int most = NASMC_REF_SAMPLES - 3 - d < NASMC_MAX_PREVIEW_STEPS ? NASMC_REF_SAMPLES - 3 - d
+                                                                         : NASMC_MAX_PREVIEW_STEPS;
+    const int n = in->ref_count >= 3 && in->ref_count <= NASMC_REF_SAMPLES ? in->ref_count : 3;
+    double jump = 0.0, wanted;
+    int j, steps = 0;
+    if (s->kinematic_preview_gain > 0.0) {
+        for (j = 1; j + 1 < n; ++j) {
+            const double dx = in->ref[j + 1][0] - 2.0 * in->ref[j][0] + in->ref[j - 1][0];
+            const double dy = in->ref[j + 1][1] - 2.0 * in->ref[j][1] + in->ref[j - 1][1];
+            const double h = sqrt(dx * dx + dy * dy) / s->t0;
+            if (h > jump) jump = h;
+        }
+        wanted = s->kinematic_preview_gain * jump / (c->state.fw.accel_limit[0] * s->t0);
+        steps = wanted < most ? (int)floor(wanted + 0.5) : most;
+    }
+    if (steps < c->state.preview_steps - 1) steps = c->state.preview_steps - 1;
+    if (steps > most) steps = most;
+    if (steps < 0) steps = 0;
+    c->state.preview_steps = steps;
+    return steps;
+}
+
 /* Steps 1-2 with the delay: the state d samples ahead; x_ref there (3) and
- * one sample later, at the pose (1) predicts. */
+ * one sample later, at the pose (1) predicts (with the corner preview: L
+ * samples on at the predicted speeds, against the reference there). */
 static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input *in,
                     nasmc_step_context *ctx, double x_ahead[2], nasmc_output *out)
 {
@@ -452,7 +484,7 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
     const nasmc_kinematic_params kin = kinematic_in_effect(c, law);
     double v[NASMC_MAX_DELAY_STEPS][2], point[3], point_next[3], r0[2], r1[2], r2[2];
     const int d = nasmc_firmware_in_flight(c, v);
-    int i;
+    int i, j, lead;
     point[0] = in->pose[0] + s->a * cos(in->pose[2]);
     point[1] = in->pose[1] + s->a * sin(in->pose[2]);
     point[2] = in->pose[2];
@@ -467,9 +499,14 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
         ctx->v_meas_prev[i] = st->fw.applied[i];
     }
     roll_out(c, law, d, v, point, x_ahead, ctx->x_prev, ctx->v_prev);
-    reference_ahead(in, d, r0);
-    reference_ahead(in, d + 1, r1);
-    reference_ahead(in, d + 2, r2);
+    lead = preview_steps(c, in, d);
+    for (j = 0; j < lead; ++j) {
+        point_step(s->a, s->t0, point, x_ahead, point_next);
+        memcpy(point, point_next, sizeof(point));
+    }
+    reference_ahead(in, d + lead, r0);
+    reference_ahead(in, d + lead + 1, r1);
+    reference_ahead(in, d + lead + 2, r2);
     nasmc_kinematic_control_cs(&kin, point, cos(point[2]), sin(point[2]), r0, r1, ctx->x_ref, NULL);
     point_step(s->a, s->t0, point, x_ahead, point_next);
     nasmc_kinematic_control_cs(&kin, point_next, cos(point_next[2]), sin(point_next[2]), r1, r2,
