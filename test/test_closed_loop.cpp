@@ -161,7 +161,7 @@ TEST(ClosedLoop, CornerPreviewLeavesSmoothPathsAloneAndEasesCorners) {
   for (const nasmc_state& st : rec.states) {
     const int d = st.fw.delay;
     EXPECT_GE(st.preview_steps, 0);
-    EXPECT_LE(st.preview_steps, NASMC_REF_SAMPLES - 3 - d);
+    EXPECT_LE(st.preview_steps, NASMC_REF_SAMPLES - 3 - d);  // the run gives every sample
     EXPECT_GE(st.preview_steps, previous - 1);
     previous = st.preview_steps;
     most = std::max(most, st.preview_steps);

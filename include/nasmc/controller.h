@@ -47,10 +47,6 @@ extern "C" {
 #define NASMC_DELAY_AUTO (-1) /* delay_steps: estimate it online */
 /* Reference samples an input can carry: r_ref(k) .. r_ref(k+d+2). */
 #define NASMC_REF_SAMPLES (NASMC_MAX_DELAY_STEPS + 3)
-/* Most samples the corner preview adds beyond a delay of d: the samples
- * given, NASMC_REF_SAMPLES - 3 - d, so the reference is never
- * extrapolated for it and the sweep's reach bound still holds. */
-#define NASMC_MAX_PREVIEW_STEPS NASMC_MAX_DELAY_STEPS
 
 typedef enum {
     NASMC_NASMC = 0,
@@ -137,7 +133,9 @@ typedef struct {
      * (a corner, a stop), (3) is evaluated L samples further on, at the
      * pose the robot would reach holding its predicted speeds, with
      * L = round(preview_gain * jump / (accel_limit T0)), at most
-     * NASMC_MAX_PREVIEW_STEPS; L then falls by at most one a sample.
+     * ref_count - 3 - d (the samples given beyond the delay: the reference
+     * is never extrapolated for it, and the sweep's reach bound holds);
+     * L then falls by at most one a sample.
      * 0 = off. [-], in [0, 2] */
     double kinematic_preview_gain;
 

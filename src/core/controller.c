@@ -451,9 +451,8 @@ static void roll_out(const nasmc_controller *c, const nasmc_law *law, int d,
 static int preview_steps(nasmc_controller *c, const nasmc_input *in, int d)
 {
     const nasmc_settings *s = &c->settings;
-    const int most = NASMC_REF_SAMPLES - 3 - d < NASMC_MAX_PREVIEW_STEPS ? NASMC_REF_SAMPLES - 3 - d
-                                                                         : NASMC_MAX_PREVIEW_STEPS;
     const int n = in->ref_count >= 3 && in->ref_count <= NASMC_REF_SAMPLES ? in->ref_count : 3;
+    const int most = n - 3 - d > 0 ? n - 3 - d : 0;
     double jump = 0.0, wanted;
     int j, steps = 0;
     if (s->kinematic_preview_gain > 0.0) {
@@ -468,7 +467,6 @@ static int preview_steps(nasmc_controller *c, const nasmc_input *in, int d)
     }
     if (steps < c->state.preview_steps - 1) steps = c->state.preview_steps - 1;
     if (steps > most) steps = most;
-    if (steps < 0) steps = 0;
     c->state.preview_steps = steps;
     return steps;
 }
