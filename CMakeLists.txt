@@ -215,7 +215,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_controller_stability.cpp
     test/test_rbf.cpp
     test/test_controller_api.cpp
-    test/test_plant_trajectory.cpp)
+    test/test_plant_trajectory.cpp
+    test/test_corner_blend.cpp)
   target_link_libraries(test_core nasmc_reference_eigen nasmc_core gtest_main)
 
   # The core's codes as the message and the telemetry type declare them.

@@ -66,6 +66,10 @@ trajectory:                # same keys as a scenario's `trajectory:` (config/sce
   speed: 0.2               # path speed [m/s]
   start: [0.0, 0.0]        # polygon start [m]
   heading: 0.0             # polygon first side [rad]
+  corner_accel: 0.0        # [m/s^2] polygons, waypoints (and reference paths): each corner is
+                           #   blended by a ramp of the path's velocity at this acceleration of
+                           #   the control point, rejoining the sharp path on time; 0 = sharp.
+                           #   About 0.4 of the firmware's TransAccel (README, "Corner blending")
 # A nav_msgs/Path on `reference_trajectory` replaces it at run time; its pose
 # stamps are the time law (relative to the first pose), at most 256 poses.
 reference_path_duration: 100.0 # [s] of the generator drawn on ~reference_path for RViz

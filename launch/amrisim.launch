@@ -26,6 +26,8 @@
   <arg name="ns" default="/"/>
   <arg name="urdf" default="$(find nasmc)/urdf/pioneer2dx.urdf"/>
   <arg name="trajectory" default="pentagon"/>
+  <!-- [m/s^2] corner blending, as in nasmc.launch; 0 = sharp, empty = the files'. -->
+  <arg name="corner_accel" default=""/>
   <!-- odometry (as nasmc.launch) | timer -->
   <arg name="trigger" default="odometry"/>
   <arg name="config" default="$(find nasmc)/config/nasmc.yaml"/>
@@ -73,6 +75,7 @@
     <arg name="config" value="$(arg config)"/>
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="trajectory" value="$(arg trajectory)"/>
+    <arg name="corner_accel" value="$(arg corner_accel)"/>
     <arg name="trigger" value="$(arg trigger)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="telemetry" value="$(arg telemetry)"/>

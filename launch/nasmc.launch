@@ -39,6 +39,12 @@
   <!-- Extra parameters on top of both files (a test's or a robot's). -->
   <arg name="overrides" default="$(find nasmc)/config/node.yaml"/>
   <arg name="trajectory" default="pentagon"/>
+  <!-- [m/s^2] blend the corners of polygons and waypoint paths (reference
+       paths on reference_trajectory too) at this acceleration of the
+       control point; 0 = sharp. About 0.4 of the firmware's TransAccel
+       (README, "Corner blending"). Empty: the value of the files
+       (config/node.yaml: 0). -->
+  <arg name="corner_accel" default=""/>
   <!-- odometry: step on each odometry message (a real driver's packets are
        the robot's clock); timer: on a T0 timer, whose phase against the
        packets drifts: when it crosses them, every step uses a sample one
@@ -74,6 +80,8 @@
       <rosparam command="load" file="$(arg node_config)"/>
       <rosparam command="load" file="$(arg overrides)"/>
       <param name="trajectory/type" value="$(arg trajectory)"/>
+      <param if="$(eval corner_accel != '')" name="trajectory/corner_accel" type="double"
+             value="$(arg corner_accel)"/>
       <param name="trigger" value="$(arg trigger)"/>
       <param name="report_period" value="$(arg report_period)"/>
       <param name="driver" value="$(eval driver if read_driver_limits else 'none')"/>

@@ -27,6 +27,8 @@
   <arg name="ns" default="/"/>
   <arg name="rviz" default="false"/>
   <arg name="trajectory" default="pentagon"/>
+  <!-- [m/s^2] corner blending, as in nasmc.launch; 0 = sharp, empty = the files'. -->
+  <arg name="corner_accel" default=""/>
   <!-- timer: step on a T0 timer; odometry: step on each odometry message. -->
   <arg name="trigger" default="timer"/>
   <!-- [s] wall period of the timing report; 0: only at shutdown. -->
@@ -99,6 +101,7 @@
     <arg name="config" value="$(arg config)"/>
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="trajectory" value="$(arg trajectory)"/>
+    <arg name="corner_accel" value="$(arg corner_accel)"/>
     <arg name="trigger" value="$(arg trigger)"/>
     <arg name="report_period" value="$(arg report_period)"/>
     <arg name="output" value="$(arg output)"/>

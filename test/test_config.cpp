@@ -324,4 +324,31 @@ TEST(Scenario, WrittenScenarioReadsBackTheSameNumbers) {
   EXPECT_EQ(eight_back.trajectory.period, eight.trajectory.period);
 }
 
+TEST(Scenario, CornerBlendIsReadForPolygonsAndWaypointsOnly) {
+  const auto err_of_text = [](const std::string& text) {
+    return error_of([&] { nasmc::parse_scenario(YAML::Load(text), "sc.yaml"); });
+  };
+  for (const char* text :
+       {"trajectory: {type: square, size: 1.5, speed: 0.3, corner_accel: 0.15}",
+        "trajectory: {type: waypoints, points: [[0, 0, 0], [5, 1, 0], [9, 1, 1]], "
+        "corner_accel: 0.15}"}) {
+    const nasmc::Scenario sc = nasmc::parse_scenario(YAML::Load(text), "sc.yaml");
+    EXPECT_EQ(sc.trajectory.corner_accel, 0.15) << text;
+    const nasmc::Scenario back =
+        nasmc::parse_scenario(YAML::Load(nasmc::scenario_to_yaml(sc, "")), "written");
+    EXPECT_EQ(std::memcmp(&back.trajectory, &sc.trajectory, sizeof(sc.trajectory)), 0) << text;
+  }
+  // sharp corners by default, and not written then
+  const nasmc::Scenario sharp =
+      nasmc::load_scenario(config_file("scenarios/pentagon_nominal.yaml"));
+  EXPECT_EQ(sharp.trajectory.corner_accel, 0.0);
+  EXPECT_EQ(nasmc::scenario_to_yaml(sharp, "").find("corner_accel"), std::string::npos);
+  // a circle has no corners: refused like a misspelt key
+  const std::string circle = err_of_text("trajectory: {type: circle, corner_accel: 0.2}");
+  EXPECT_NE(circle.find("trajectory.corner_accel"), std::string::npos) << circle;
+  EXPECT_NE(circle.find("circle"), std::string::npos) << circle;
+  const std::string negative = err_of_text("trajectory: {type: pentagon, corner_accel: -0.2}");
+  EXPECT_NE(negative.find("trajectory.corner_accel must be >= 0"), std::string::npos) << negative;
+}
+
 }  // namespace

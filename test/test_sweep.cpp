@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -162,6 +163,36 @@ TEST(SweepDraw, ToldModeGivesTheFirmwareLimitsAndDelay) {
   EXPECT_EQ(d.delay_steps, defaults.delay_steps);
 }
 
+TEST(SweepDraw, BlendedModesBlendOnlyCornersAtAShareOfTheLimit) {
+  nasmc_settings defaults;
+  nasmc_settings_default(&defaults);
+  for (int i = 0; i < kClasses; ++i) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(kTestSeed, i);
+    const bool corners = c.klass == SweepClass::kPolygon || c.klass == SweepClass::kWaypoints;
+    const nasmc::Scenario told = nasmc::sweep_scenario(c, SweepMode::kToldBlended);
+    const nasmc::Scenario not_told = nasmc::sweep_scenario(c, SweepMode::kNotToldBlended);
+    SCOPED_TRACE(c.summary);
+    EXPECT_EQ(told.trajectory.corner_accel,
+              corners ? nasmc::kSweepCornerShare * c.scenario.plant.max_accel[0] : 0.0);
+    EXPECT_EQ(not_told.trajectory.corner_accel,
+              corners ? nasmc::kSweepCornerShare * defaults.max_accel[0] : 0.0);
+    // the controller is told what it is in the unblended mode, no more
+    const nasmc_settings a = nasmc::settings_for_scenario(told, "", NASMC_NASMC);
+    const nasmc_settings b =
+        nasmc::settings_for_scenario(nasmc::sweep_scenario(c, SweepMode::kTold), "", NASMC_NASMC);
+    EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0);
+    EXPECT_EQ(nasmc::sweep_scenario(c, SweepMode::kTold).trajectory.corner_accel, 0.0);
+  }
+  for (SweepMode m : {SweepMode::kNotTold, SweepMode::kTold, SweepMode::kNotToldBlended,
+                      SweepMode::kToldBlended}) {
+    SweepMode back = SweepMode::kNotTold;
+    EXPECT_TRUE(nasmc::sweep_mode_from_name(nasmc::sweep_mode_name(m), &back));
+    EXPECT_EQ(back, m);
+  }
+  SweepMode unused;
+  EXPECT_FALSE(nasmc::sweep_mode_from_name("blended", &unused));
+}
+
 // The cautious firmware (0.3 m/s^2, 1.745 rad/s^2, 0.75 m/s, 1.745 rad/s,
 // a = 0.2 m) on the nominal robot (theta4 0.9835, theta6 1.0725), by hand:
 //   A = sqrt((0.3/0.9835)^2 + (0.2 1.745/1.0725)^2) + 1.745 sqrt(0.75^2 + (0.2 1.745)^2)
@@ -311,6 +342,35 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
     }
   }
   for (int k = 0; k < kClasses; ++k) EXPECT_EQ(per_class[k], kCasesPerClass) << k;
+}
+
+// Polygons where the NA-SMC, told the firmware's limits, spends most of
+// each side recovering from the last corner (within 20 mm 0-25 % of the
+// time on seed 1; the corner bound allows 10-18 mm): with the corners
+// blended at 0.4 of the linear limit it is within 20 mm 55-81 % of the
+// time and its RMS against the sharp path falls to a quarter or a third.
+TEST(SweepNasmc, BlendedCornersEndTheLimitCyclesOfReachablePolygons) {
+  for (int index : {0, 40, 152}) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(1, index);
+    ASSERT_EQ(c.klass, SweepClass::kPolygon);
+    const nasmc::SweepRun sharp =
+        nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kTold), NASMC_NASMC);
+    const nasmc::SweepRun blended =
+        nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kToldBlended), NASMC_NASMC);
+    std::printf(
+        "[ measured ] seed 1 case %d: within 20 mm %.0f %% sharp, %.0f %% blended; rms %.1f / %.1f "
+        "mm\n",
+        index, 100 * sharp.share_within, 100 * blended.share_within,
+        1e3 * sharp.metrics.rms_position_error_after_settle_m,
+        1e3 * blended.metrics.rms_position_error_after_settle_m);
+    SCOPED_TRACE(c.summary);
+    EXPECT_LT(sharp.share_within, nasmc::kSweepLimitCycleShare);  // the case is what it was
+    EXPECT_GE(blended.share_within, nasmc::kSweepLimitCycleShare);
+    EXPECT_LT(blended.metrics.rms_position_error_after_settle_m,
+              0.5 * sharp.metrics.rms_position_error_after_settle_m);
+    EXPECT_EQ(blended.metrics.nonfinite_outputs, 0);
+    EXPECT_EQ(blended.rate_violations, 0);
+  }
 }
 
 // Told the firmware's limits, the slowest robots (Pioneer 3DX without

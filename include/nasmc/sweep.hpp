@@ -42,8 +42,18 @@ const char* sweep_class_name(SweepClass c);
 //             limits 1 m/s^2 and 5 rad/s^2, delay estimated online).
 //   kTold:    the scenario's `controller:` section sets limits.max_accel to
 //             the firmware's and delay_steps to the true command delay.
-enum class SweepMode { kNotTold = 0, kTold };
-const char* sweep_mode_name(SweepMode m);  // "not_told", "told"
+//   kNotToldBlended, kToldBlended: the same, with the corners of polygons
+//             and waypoints blended (trajectory.corner_accel) at
+//             kSweepCornerShare of the linear limit the controller has (the
+//             firmware's when told, the default 1 m/s^2 when not). The error
+//             is still measured against the sharp path.
+enum class SweepMode { kNotTold = 0, kTold, kNotToldBlended, kToldBlended };
+// "not_told", "told", "not_told_blended", "told_blended"
+const char* sweep_mode_name(SweepMode m);
+// The mode of that name; false for an unknown one.
+bool sweep_mode_from_name(const std::string& name, SweepMode* mode);
+// Chosen on the sweep's seeds 1, 3 and 4 (0.3 to 1.5 tried; README).
+constexpr double kSweepCornerShare = 0.4;
 
 // One drawn case. Ranges (uniform unless said; values rounded to a few
 // decimals so that a written file reads as it was drawn):

@@ -53,8 +53,9 @@ typedef struct {
     double accel;
     double turn_rate;
     double turn_accel;
-    double start[2]; /* polygons [m] */
-    double heading;  /* polygons: first side [rad] */
+    double start[2];     /* polygons [m] */
+    double heading;      /* polygons: first side [rad] */
+    double corner_accel; /* polygons, waypoints: corner blend [m/s^2]; 0 = sharp */
     int waypoint_count;
     double waypoint_time[NASMC_MAX_WAYPOINTS]; /* strictly increasing [s] */
     double waypoint[NASMC_MAX_WAYPOINTS][2];   /* [m] */

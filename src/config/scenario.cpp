@@ -94,7 +94,7 @@ nasmc_trajectory parse_trajectory(const YAML::Node& node, const std::string& whe
   if (!node || node.IsNull()) return t;
   check_keys(node,
              {"type", "size", "radius", "speed", "period", "center", "start", "heading", "points",
-              "accel", "turn_rate", "turn_accel"},
+              "accel", "turn_rate", "turn_accel", "corner_accel"},
              sec, where);
   if (node["type"]) {
     const std::string type = yaml_word(node["type"], dotted(sec, "type"), where);
@@ -118,6 +118,8 @@ nasmc_trajectory parse_trajectory(const YAML::Node& node, const std::string& whe
   if (node["turn_rate"]) t.turn_rate = number(node["turn_rate"], dotted(sec, "turn_rate"), where);
   if (node["turn_accel"])
     t.turn_accel = number(node["turn_accel"], dotted(sec, "turn_accel"), where);
+  if (node["corner_accel"])
+    t.corner_accel = number(node["corner_accel"], dotted(sec, "corner_accel"), where);
   if (t.type == NASMC_TRAJ_LEMNISCATE && node["speed"] && !node["period"]) {
     require(t.speed > 0.0 && t.size > 0.0, where, dotted(sec, "speed"), "and size must be > 0");
     t.period = lemniscate_length(t.size) / t.speed;
@@ -149,11 +151,11 @@ namespace {
 // The keys each trajectory type reads; the others would be silently unused.
 const std::map<nasmc_trajectory_type, std::set<std::string>>& keys_by_type() {
   static const std::map<nasmc_trajectory_type, std::set<std::string>> keys = {
-      {NASMC_TRAJ_PENTAGON, {"type", "size", "speed", "start", "heading"}},
-      {NASMC_TRAJ_SQUARE, {"type", "size", "speed", "start", "heading"}},
+      {NASMC_TRAJ_PENTAGON, {"type", "size", "speed", "start", "heading", "corner_accel"}},
+      {NASMC_TRAJ_SQUARE, {"type", "size", "speed", "start", "heading", "corner_accel"}},
       {NASMC_TRAJ_CIRCLE, {"type", "radius", "speed", "center"}},
       {NASMC_TRAJ_LEMNISCATE, {"type", "size", "speed", "period", "center"}},
-      {NASMC_TRAJ_WAYPOINTS, {"type", "points"}},
+      {NASMC_TRAJ_WAYPOINTS, {"type", "points", "corner_accel"}},
       {NASMC_TRAJ_IDENTIFICATION,
        {"type", "size", "speed", "accel", "turn_rate", "turn_accel", "center"}}};
   return keys;
@@ -306,6 +308,7 @@ std::string scenario_to_yaml(const Scenario& sc, const std::string& description)
       y << "  size: " << exact_number(t.size) << "\n  speed: " << exact_number(t.speed)
         << "\n  start: " << exact_list(t.start, 2) << "\n  heading: " << exact_number(t.heading)
         << "\n";
+      if (t.corner_accel > 0.0) y << "  corner_accel: " << exact_number(t.corner_accel) << "\n";
       break;
     case NASMC_TRAJ_CIRCLE:
       y << "  radius: " << exact_number(t.radius) << "\n  speed: " << exact_number(t.speed)
@@ -327,6 +330,7 @@ std::string scenario_to_yaml(const Scenario& sc, const std::string& description)
         const double p[3] = {t.waypoint_time[i], t.waypoint[i][0], t.waypoint[i][1]};
         y << "    - " << exact_list(p, 3) << "\n";
       }
+      if (t.corner_accel > 0.0) y << "  corner_accel: " << exact_number(t.corner_accel) << "\n";
       break;
     default: break;
   }

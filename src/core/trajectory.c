@@ -89,6 +89,8 @@ int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message, int mess
 {
     int i;
     if (!t) return fail(message, message_len, "trajectory is NULL");
+    if (!(isfinite(t->corner_accel) && t->corner_accel >= 0.0))
+        return fail(message, message_len, "trajectory.corner_accel must be >= 0 m/s^2 (0 = sharp)");
     if (!isfinite(t->center[0]) || !isfinite(t->center[1]) || !isfinite(t->start[0]) ||
         !isfinite(t->start[1]) || !isfinite(t->heading))
         return fail(message, message_len, "trajectory: center, start and heading must be finite");
@@ -140,6 +142,37 @@ int nasmc_trajectory_validate(const nasmc_trajectory *t, char *message, int mess
     }
 }
 
+/* Corner blend: near a corner at time tc, where the velocity jumps from
+ * v_in to v_out, the path's velocity instead ramps linearly between them
+ * over [tc - tau, tc + tau], so the point accelerates at |dv| / (2 tau) and
+ * rejoins the sharp path, on time, at both ends. Added to the sharp point:
+ * dv (u^2 / (4 tau) - max(time - tc, 0)), u = time - tc + tau. */
+static int blend(double time, double tc, double tau, const double v_in[2], const double v_out[2],
+                 double p[2], double *heading)
+{
+    const double u = time - tc + tau;
+    double dv[2], after, v[2];
+    if (!(tau > 0.0) || u <= 0.0 || u >= 2.0 * tau) return 0;
+    dv[0] = v_out[0] - v_in[0];
+    dv[1] = v_out[1] - v_in[1];
+    after = time > tc ? time - tc : 0.0;
+    p[0] += dv[0] * (u * u / (4.0 * tau) - after);
+    p[1] += dv[1] * (u * u / (4.0 * tau) - after);
+    v[0] = v_in[0] + dv[0] * u / (2.0 * tau);
+    v[1] = v_in[1] + dv[1] * u / (2.0 * tau);
+    if (hypot(v[0], v[1]) > 1e-9) *heading = atan2(v[1], v[0]);
+    return 1;
+}
+
+/* Half-width of the blend of a jump dv between legs of durations before and after [s]. */
+static double blend_half_width(double accel, const double dv[2], double before, double after)
+{
+    double tau = 0.5 * hypot(dv[0], dv[1]) / accel;
+    if (tau > 0.5 * before) tau = 0.5 * before;
+    if (tau > 0.5 * after) tau = 0.5 * after;
+    return tau;
+}
+
 /* Regular polygon of n sides, left turns of 2 pi / n. */
 static void polygon(const nasmc_trajectory *t, int n, double time, double p[2], double *heading)
 {
@@ -159,6 +192,95 @@ static void polygon(const nasmc_trajectory *t, int n, double time, double p[2], 
     p[0] = x + s * cos(h);
     p[1] = y + s * sin(h);
     *heading = h;
+}
+
+/* The polygon with its corners (after the start) blended at corner_accel. */
+static void polygon_blended(const nasmc_trajectory *t, int n, double time, double p[2],
+                            double *heading)
+{
+    const double side_time = t->size / t->speed;
+    const double turn = 2.0 * NASMC_PI / n;
+    double k, tc, h_in, v_in[2], v_out[2], dv[2], tau;
+    polygon(t, n, time, p, heading);
+    if (!(t->corner_accel > 0.0) || time <= 0.0) return;
+    k = floor(time / side_time + 0.5);
+    if (k < 1.0) return;
+    tc = k * side_time;
+    /* the side before the corner: heading of side k-1 */
+    h_in = t->heading + fmod(k - 1.0, (double)n) * turn;
+    v_in[0] = t->speed * cos(h_in);
+    v_in[1] = t->speed * sin(h_in);
+    v_out[0] = t->speed * cos(h_in + turn);
+    v_out[1] = t->speed * sin(h_in + turn);
+    dv[0] = v_out[0] - v_in[0];
+    dv[1] = v_out[1] - v_in[1];
+    tau = blend_half_width(t->corner_accel, dv, side_time, side_time);
+    blend(time, tc, tau, v_in, v_out, p, heading);
+}
+
+/* Waypoints, linear in between; held before the first and after the last. */
+static void waypoints_sharp(const nasmc_trajectory *t, double time, double p[2], double *heading,
+                            int *segment)
+{
+    const int n = t->waypoint_count;
+    int i = 0;
+    *segment = -1;
+    if (n <= 0) {
+        p[0] = p[1] = 0.0;
+        *heading = 0.0;
+        return;
+    }
+    if (n == 1 || time <= t->waypoint_time[0]) {
+        p[0] = t->waypoint[0][0];
+        p[1] = t->waypoint[0][1];
+        *heading = n > 1 ? atan2(t->waypoint[1][1] - p[1], t->waypoint[1][0] - p[0]) : 0.0;
+        return;
+    }
+    if (time >= t->waypoint_time[n - 1]) {
+        p[0] = t->waypoint[n - 1][0];
+        p[1] = t->waypoint[n - 1][1];
+        *heading = atan2(p[1] - t->waypoint[n - 2][1], p[0] - t->waypoint[n - 2][0]);
+        return;
+    }
+    while (i + 1 < n && t->waypoint_time[i + 1] <= time) ++i;
+    {
+        const double span = t->waypoint_time[i + 1] - t->waypoint_time[i];
+        const double f = (time - t->waypoint_time[i]) / span;
+        const double dx = t->waypoint[i + 1][0] - t->waypoint[i][0];
+        const double dy = t->waypoint[i + 1][1] - t->waypoint[i][1];
+        p[0] = t->waypoint[i][0] + f * dx;
+        p[1] = t->waypoint[i][1] + f * dy;
+        *heading = atan2(dy, dx);
+    }
+    *segment = i;
+}
+
+/* Velocity of the leg from waypoint j to j + 1 [m/s]. */
+static void leg_velocity(const nasmc_trajectory *t, int j, double v[2])
+{
+    const double span = t->waypoint_time[j + 1] - t->waypoint_time[j];
+    v[0] = (t->waypoint[j + 1][0] - t->waypoint[j][0]) / span;
+    v[1] = (t->waypoint[j + 1][1] - t->waypoint[j][1]) / span;
+}
+
+/* Waypoints with the inner ones (not the first, not the last) blended. */
+static void waypoints(const nasmc_trajectory *t, double time, double p[2], double *heading)
+{
+    const int n = t->waypoint_count;
+    int segment, j;
+    waypoints_sharp(t, time, p, heading, &segment);
+    if (!(t->corner_accel > 0.0) || segment < 0) return;
+    for (j = segment; j <= segment + 1; ++j) {
+        double v_in[2], v_out[2], dv[2], tau;
+        if (j < 1 || j > n - 2) continue;
+        leg_velocity(t, j - 1, v_in);
+        leg_velocity(t, j, v_out);
+        dv[0] = v_out[0] - v_in[0];
+        dv[1] = v_out[1] - v_in[1];
+        tau = blend_half_width(t->corner_accel, dv, t->waypoint_time[j] - t->waypoint_time[j - 1],
+                               t->waypoint_time[j + 1] - t->waypoint_time[j]);
+        if (blend(time, t->waypoint_time[j], tau, v_in, v_out, p, heading)) return;
+    }
 }
 
 /* Phase of the identification path at time: the rate rises as the
@@ -186,8 +308,8 @@ static void identification(const nasmc_trajectory *t, double time, double p[2], 
 static void evaluate(const nasmc_trajectory *t, double time, double p[2], double *heading)
 {
     switch (t->type) {
-    case NASMC_TRAJ_PENTAGON: polygon(t, 5, time, p, heading); return;
-    case NASMC_TRAJ_SQUARE: polygon(t, 4, time, p, heading); return;
+    case NASMC_TRAJ_PENTAGON: polygon_blended(t, 5, time, p, heading); return;
+    case NASMC_TRAJ_SQUARE: polygon_blended(t, 4, time, p, heading); return;
     case NASMC_TRAJ_CIRCLE: {
         const double ang = t->speed / t->radius * time - 0.5 * NASMC_PI;
         p[0] = t->center[0] + t->radius * cos(ang);
@@ -202,38 +324,7 @@ static void evaluate(const nasmc_trajectory *t, double time, double p[2], double
         *heading = atan2(t->size * w * cos(2.0 * w * time), t->size * w * cos(w * time));
         return;
     }
-    case NASMC_TRAJ_WAYPOINTS: {
-        const int n = t->waypoint_count;
-        int i = 0;
-        if (n <= 0) {
-            p[0] = p[1] = 0.0;
-            *heading = 0.0;
-            return;
-        }
-        if (n == 1 || time <= t->waypoint_time[0]) {
-            p[0] = t->waypoint[0][0];
-            p[1] = t->waypoint[0][1];
-            *heading = n > 1 ? atan2(t->waypoint[1][1] - p[1], t->waypoint[1][0] - p[0]) : 0.0;
-            return;
-        }
-        if (time >= t->waypoint_time[n - 1]) {
-            p[0] = t->waypoint[n - 1][0];
-            p[1] = t->waypoint[n - 1][1];
-            *heading = atan2(p[1] - t->waypoint[n - 2][1], p[0] - t->waypoint[n - 2][0]);
-            return;
-        }
-        while (i + 1 < n && t->waypoint_time[i + 1] <= time) ++i;
-        {
-            const double span = t->waypoint_time[i + 1] - t->waypoint_time[i];
-            const double f = (time - t->waypoint_time[i]) / span;
-            const double dx = t->waypoint[i + 1][0] - t->waypoint[i][0];
-            const double dy = t->waypoint[i + 1][1] - t->waypoint[i][1];
-            p[0] = t->waypoint[i][0] + f * dx;
-            p[1] = t->waypoint[i][1] + f * dy;
-            *heading = atan2(dy, dx);
-        }
-        return;
-    }
+    case NASMC_TRAJ_WAYPOINTS: waypoints(t, time, p, heading); return;
     case NASMC_TRAJ_IDENTIFICATION: identification(t, time, p, heading); return;
     default:
         p[0] = p[1] = 0.0;

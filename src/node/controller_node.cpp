@@ -749,13 +749,16 @@ void ControllerNode::on_reference_path(const nav_msgs::Path::ConstPtr& msg) {
     ROS_ERROR("reference_trajectory refused, keeping the current one: %s", error.c_str());
     return;
   }
+  // ~trajectory/corner_accel blends a reference path's corners too
+  t.corner_accel = trajectory_.corner_accel;
   trajectory_ = t;
   supervisor_.rearm();
   warn_if_too_fast("the reference path");
   // The path's stamps are its time law from now on: its own clock from 0.
   reference_clock_.reset();
-  ROS_INFO("following a %d-pose reference path over %.2f s", t.waypoint_count,
-           t.waypoint_time[t.waypoint_count - 1]);
+  ROS_INFO("following a %d-pose reference path over %.2f s%s", t.waypoint_count,
+           t.waypoint_time[t.waypoint_count - 1],
+           t.corner_accel > 0.0 ? ", corners blended (~trajectory/corner_accel)" : "");
   publish_reference_path();
 }
 

@@ -84,6 +84,8 @@ nasmc_trajectory trajectory_from_params(const ros::NodeHandle& pnh, ParamLog* lo
     log->emplace_back("trajectory/center [m]", join_numbers({t.center[0], t.center[1]}));
     log->emplace_back("trajectory/start [m]", join_numbers({t.start[0], t.start[1]}));
     log->emplace_back("trajectory/heading [rad]", join_numbers({t.heading}));
+    log->emplace_back("trajectory/corner_accel [m/s^2]",
+                      t.corner_accel > 0.0 ? join_numbers({t.corner_accel}) : "0 (sharp corners)");
     if (t.type == NASMC_TRAJ_IDENTIFICATION) {
       log->emplace_back("trajectory/accel [m/s^2]", join_numbers({t.accel}));
       log->emplace_back("trajectory/turn_rate [rad/s]", join_numbers({t.turn_rate}));

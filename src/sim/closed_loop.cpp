@@ -40,6 +40,10 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
   // The governor's clock: the controller follows r_ref(t - lag), while the
   // metrics compare with r_ref(t), the reference as the user gave it.
   double reference_lag = 0.0, reference_rate = 1.0;
+  // A blended corner is the controller's reference, not the user's: the
+  // error is measured against the sharp path.
+  nasmc_trajectory sharp = scenario.trajectory;
+  sharp.corner_accel = 0.0;
   for (long k = 0; k < steps; ++k) {
     const double time = k * t0;
     nasmc_odometry odom;
@@ -49,7 +53,7 @@ Metrics run_closed_loop(const Scenario& scenario, const nasmc_settings& settings
     nasmc_input_fill(&in, odom.pose, odom.speed, &scenario.trajectory, time - reference_lag,
                      reference_rate * t0);
     double ref_now[2];
-    nasmc_trajectory_eval(&scenario.trajectory, time, ref_now);
+    nasmc_trajectory_eval(&sharp, time, ref_now);
 
     if (settings.type == NASMC_ORACLE && !oracle_keeps_theta)
       nasmc_controller_set_oracle_theta(&controller, &plant.theta_now, nullptr);

@@ -128,7 +128,20 @@ const char* sweep_class_name(SweepClass c) {
   }
 }
 
-const char* sweep_mode_name(SweepMode m) { return m == SweepMode::kTold ? "told" : "not_told"; }
+namespace {
+const char* const kModeName[] = {"not_told", "told", "not_told_blended", "told_blended"};
+}  // namespace
+
+const char* sweep_mode_name(SweepMode m) { return kModeName[static_cast<int>(m)]; }
+
+bool sweep_mode_from_name(const std::string& name, SweepMode* mode) {
+  for (int m = 0; m < 4; ++m)
+    if (name == kModeName[m]) {
+      *mode = static_cast<SweepMode>(m);
+      return true;
+    }
+  return false;
+}
 
 // The order of the draws is part of the definition: changing it changes
 // every case of every seed.
@@ -210,7 +223,8 @@ Scenario sweep_scenario(const SweepCase& c, SweepMode mode) {
   sc.name = "sweep_s" + std::to_string(c.seed) + "_" + std::to_string(c.index) + "_" +
             sweep_mode_name(mode);
   sc.path = sc.name;
-  if (mode == SweepMode::kTold) {
+  const bool told = mode == SweepMode::kTold || mode == SweepMode::kToldBlended;
+  if (told) {
     // the drawn limits are multiples of 1e-3: %.3f is exact
     sc.controller =
         YAML::Load("{limits: {max_accel: [" + fmt("%.3f", c.scenario.plant.max_accel[0]) + ", " +
@@ -218,6 +232,13 @@ Scenario sweep_scenario(const SweepCase& c, SweepMode mode) {
                    "]}, delay_steps: " + std::to_string(c.scenario.plant.delay_steps) + "}");
   } else {
     sc.controller = YAML::Node();
+  }
+  if (mode == SweepMode::kNotToldBlended || mode == SweepMode::kToldBlended) {
+    nasmc_settings defaults;
+    nasmc_settings_default(&defaults);
+    const double limit = told ? c.scenario.plant.max_accel[0] : defaults.max_accel[0];
+    const bool corners = c.klass == SweepClass::kPolygon || c.klass == SweepClass::kWaypoints;
+    if (corners) sc.trajectory.corner_accel = kSweepCornerShare * limit;
   }
   return sc;
 }

@@ -2,8 +2,9 @@
 // on each, told and not told about the firmware, in this process; prints
 // one JSON object with every number (bench/sweep turns it into a report).
 //   nasmc_sweep [--seed S] [--count N] [--first I] [--jobs J] [--config FILE]
-//               [--controllers a,b,..] [--modes told,not_told] [--json OUT]
+//               [--controllers a,b,..] [--modes M,..] [--json OUT]
 //               [--write-scenarios DIR] [--no-run]
+//   modes: told, not_told (the default), told_blended, not_told_blended
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -23,9 +24,11 @@ namespace {
 
 void usage(std::ostream& os) {
   os << "usage: nasmc_sweep [--seed S] [--count N] [--first I] [--jobs J] [--config FILE]\n"
-        "                   [--controllers a,b,..] [--modes told,not_told] [--json OUT]\n"
+        "                   [--controllers a,b,..] [--modes M,..] [--json OUT]\n"
         "                   [--write-scenarios DIR] [--no-run]\n"
         "  cases I .. I+N-1 of seed S (default 1, 300, 0), every controller by default\n"
+        "  --modes            told, not_told (default both), told_blended, not_told_blended\n"
+        "                     (corners blended at 0.4 of the linear limit told or assumed)\n"
         "  --write-scenarios  each case in each mode as DIR/sweep_s<S>_<i>_<mode>.yaml,\n"
         "                     for nasmc_sim --scenario\n"
         "  --no-run           only write the scenarios\n"
@@ -201,10 +204,11 @@ bool resolve_names(Plan& plan) {
     plan.types.push_back(t);
   }
   for (const auto& name : plan.options.modes) {
-    if (name == "told") plan.modes.push_back(nasmc::SweepMode::kTold);
-    else if (name == "not_told") plan.modes.push_back(nasmc::SweepMode::kNotTold);
+    nasmc::SweepMode mode;
+    if (nasmc::sweep_mode_from_name(name, &mode)) plan.modes.push_back(mode);
     else {
-      std::cerr << "nasmc_sweep: unknown mode '" << name << "' (told, not_told)\n";
+      std::cerr << "nasmc_sweep: unknown mode '" << name
+                << "' (told, not_told, told_blended, not_told_blended)\n";
       return false;
     }
   }
