@@ -105,6 +105,9 @@ if(CATKIN_ENABLE_TESTING)
   # change through the driver's dynamic_reconfigure server.
   add_rostest(test/ros/driver_limits.test DEPENDENCIES nasmc_node
     pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
+  # Corner blending through the node (~trajectory/corner_accel).
+  add_rostest(test/ros/corner_blend.test DEPENDENCIES nasmc_node
+    pioneer_sim_node ${PROJECT_NAME}_generate_messages_py)
   add_rostest(test/ros/sim_firmware_limits.test DEPENDENCIES pioneer_sim_node)
   add_rostest(test/ros/sim_wait_for_command.test DEPENDENCIES pioneer_sim_node)
   add_rostest(test/ros/p2os_limits.test DEPENDENCIES nasmc_node
