@@ -21,6 +21,12 @@
  *              <= `turn_accel`; it starts from rest at `center`, the phase
  *              rate rising smoothly from 0 to w over the ramp time
  *              nasmc_identification_ramp_time().
+ *
+ * corner_accel > 0 blends the corners of polygons (after the start) and
+ * the inner waypoints: the velocity ramps from one leg's to the next over
+ * [tc - tau, tc + tau], tau = |jump| / (2 corner_accel) capped at half of
+ * either leg; the point is back on the sharp path, on time, at both ends
+ * and cuts the corner by at most |jump|^2 / (8 corner_accel).
  */
 #ifndef NASMC_TRAJECTORY_H
 #define NASMC_TRAJECTORY_H
