@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "nasmc/closed_loop.hpp"
@@ -119,6 +121,30 @@ TEST(ClosedLoop, FirmwareScenariosHoldThePath) {
     EXPECT_LT(m.rms_position_error_after_settle_m, 1.6 * best_peer) << sc.name;
   }
   globfree(&g);
+}
+
+// Corner blending on the square whose sharp corners are the matrix's worst
+// (NA-SMC/oracle 1.48): the same square blended at 0.12 m/s^2, its error
+// still against the sharp path. Measured: NA-SMC 34.5 -> 18.3 mm, the
+// oracle 23.4 -> 18.2 mm; held here to 0.7x and to 1.25x the oracle.
+TEST(ClosedLoop, BlendedCornersHalveTheSquaresError) {
+  const std::string dir = nasmc::default_config_dir() + "/scenarios/firmware/";
+  const Scenario sharp = nasmc::load_scenario(dir + "square_firmware_untold.yaml");
+  const Scenario blended = nasmc::load_scenario(dir + "square_firmware_untold_blended.yaml");
+  ASSERT_EQ(sharp.trajectory.corner_accel, 0.0);
+  ASSERT_GT(blended.trajectory.corner_accel, 0.0);
+  const double a = run(sharp, NASMC_NASMC).rms_position_error_after_settle_m;
+  const Metrics b = run(blended, NASMC_NASMC);
+  const double oracle = run(blended, NASMC_ORACLE).rms_position_error_after_settle_m;
+  std::printf("[ measured ] square not told: NA-SMC %.1f mm sharp, %.1f mm blended (oracle %.1f)\n",
+              1e3 * a, 1e3 * b.rms_position_error_after_settle_m, 1e3 * oracle);
+  EXPECT_LT(b.rms_position_error_after_settle_m, 0.7 * a);
+  EXPECT_LT(b.rms_position_error_after_settle_m, 1.25 * oracle);
+  // the cut is the floor: no controller is closer to the sharp corner than
+  // Delta^2 / (8 corner_accel) there, Delta = 2 V sin 45 deg
+  const double jump = 2 * 0.2 * std::sin(M_PI / 4);
+  EXPECT_GE(b.max_position_error_after_settle_m,
+            0.9 * jump * jump / (8 * blended.trajectory.corner_accel));
 }
 
 // The corner preview (kinematic.preview_gain, off by default). On smooth
