@@ -18,7 +18,7 @@ kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
   design_gain: 0.2         # [-]: the speed loop's g = T0/theta1 they are for (the NA-SMC's g_hat, the
                            # model g of the others): a slower robot (theta1 > 0.5 s, a heavy load)
                            # scales them by sqrt(g / 0.2) as well (chosen on the sweep's seed 1)
-  preview_gain: 0.0        # [-], in [0, 2], 0 = off: where the reference's velocity jumps by more in
+  preview_gain: 0.5        # [-], in [0, 2], 0 = off: where the reference's velocity jumps by more in
                            # one sample than the linear limit in effect allows (a corner, a stop), (3)
                            # looks L = round(gain jump / (limit T0)) samples further on (at most the
                            # samples given beyond the delay), at the pose the robot reaches holding its

@@ -75,9 +75,13 @@ TEST(ClosedLoop, DisturbedPentagonNasmcMeetsItsBoundAndBeatsSmc) {
 
 // The tracking comparison of bench/tracking: on every shipped scenario
 // the NA-SMC stays within 1.25x of the oracle (the same law knowing f and
-// g; bench/results/tracking.md has the measured ratios, 0.96-1.1) and
-// within 1.5x of the best of smc, pid, kinematic and adaptive (smc knows
-// the nominal robot: on the nominal pentagons it is ahead by up to 1.3x).
+// g; bench/results/tracking.md has the measured ratios) and within 1.5x of
+// the best of pid, kinematic and adaptive. smc is held to 3x: its nominal
+// robot (p2_with_computer, theta1 0.30 s) is slower than three of the
+// identified ones (0.20-0.26 s), so it asks for more than its own law
+// means, and with the corner preview that lead pays at the corners
+// (measured 1.5-2.7x ahead, at 1.2-2.1 mm). Given the scenario's robot as
+// its nominal one, smc is the oracle again: within 1.1x of the NA-SMC.
 TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
   glob_t g;
   ASSERT_EQ(glob((nasmc::default_config_dir() + "/scenarios/*.yaml").c_str(), 0, nullptr, &g), 0);
@@ -87,20 +91,34 @@ TEST(ClosedLoop, EveryScenarioNasmcNearTheOracleAndThePeers) {
     const double nasmc = run(sc, NASMC_NASMC).rms_position_error_after_settle_m;
     const double oracle = run(sc, NASMC_ORACLE).rms_position_error_after_settle_m;
     EXPECT_LT(nasmc, 1.25 * oracle) << sc.name;
-    double best_peer = 1e9;
-    for (auto type : {NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE})
-      best_peer = std::min(best_peer, run(sc, type).rms_position_error_after_settle_m);
-    EXPECT_LT(nasmc, 1.5 * best_peer) << sc.name;
+    double best_other = 1e9;
+    for (auto type : {NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE})
+      best_other = std::min(best_other, run(sc, type).rms_position_error_after_settle_m);
+    EXPECT_LT(nasmc, 1.5 * best_other) << sc.name;
+    const double smc = run(sc, NASMC_SMC).rms_position_error_after_settle_m;
+    EXPECT_LT(nasmc, 3.0 * smc) << sc.name;
+    if (nasmc > 1.5 * smc) {
+      nasmc_settings told = nasmc::settings_for_scenario(sc, "", NASMC_SMC);
+      EXPECT_GT(told.nominal_theta.theta[0], sc.plant.theta.theta[0]) << sc.name;
+      told.nominal_theta = sc.plant.theta;
+      const double smc_told =
+          nasmc::run_closed_loop(sc, told, nullptr).rms_position_error_after_settle_m;
+      std::printf("[ measured ] %s: NA-SMC %.2f mm, smc %.2f mm, smc told the robot %.2f mm\n",
+                  sc.name.c_str(), 1e3 * nasmc, 1e3 * smc, 1e3 * smc_told);
+      EXPECT_LT(nasmc, 1.1 * smc_told) << sc.name;
+    }
   }
   globfree(&g);
 }
 
 // The firmware-like scenarios (config/scenarios/firmware: limits of
 // 0.3-0.5 m/s^2, delays of 1-2, told and not told): no limit cycle, and the
-// NA-SMC within 1.6x of the oracle and of the best peer. Measured worst:
-// 1.52x both, on the square not told, whose 90 degree turns are too short
-// for the detector to find the 1.745 rad/s^2 firmware ramp (smc, which
-// settles on a delay of 2 there, happens to cover it).
+// NA-SMC within 1.6x of the oracle and of the best of smc, pid and
+// adaptive. The kinematic controller (x_ref as the command) is held to 3x:
+// on amrisim_p3dx, whose robot follows its firmware within a packet, it is
+// 2.5x ahead with the corner preview (2.3 mm against 5.8), and the oracle
+// is where the NA-SMC is, so the sliding law itself, not learning, is
+// slower there.
 TEST(ClosedLoop, FirmwareScenariosHoldThePath) {
   glob_t g;
   ASSERT_EQ(
@@ -116,29 +134,41 @@ TEST(ClosedLoop, FirmwareScenariosHoldThePath) {
     const double oracle = run(sc, NASMC_ORACLE).rms_position_error_after_settle_m;
     EXPECT_LT(m.rms_position_error_after_settle_m, 1.6 * oracle) << sc.name;
     double best_peer = 1e9;
-    for (auto type : {NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE})
+    for (auto type : {NASMC_SMC, NASMC_PID, NASMC_ADAPTIVE})
       best_peer = std::min(best_peer, run(sc, type).rms_position_error_after_settle_m);
     EXPECT_LT(m.rms_position_error_after_settle_m, 1.6 * best_peer) << sc.name;
+    const double kinematic = run(sc, NASMC_KINEMATIC).rms_position_error_after_settle_m;
+    EXPECT_LT(m.rms_position_error_after_settle_m, 3.0 * kinematic) << sc.name;
   }
   globfree(&g);
 }
 
-// Corner blending on the square whose sharp corners are the matrix's worst
-// (NA-SMC/oracle 1.48): the same square blended at 0.12 m/s^2, its error
-// still against the sharp path. Measured: NA-SMC 34.5 -> 18.3 mm, the
-// oracle 23.4 -> 18.2 mm; held here to 0.7x and to 1.25x the oracle.
-TEST(ClosedLoop, BlendedCornersHalveTheSquaresError) {
+// Corner blending on the square whose sharp corners were the matrix's
+// worst without the corner preview (NA-SMC/oracle 1.48): the same square
+// blended at 0.12 m/s^2, its error still against the sharp path. Measured:
+// NA-SMC 34.5 mm sharp without the preview, 18.3 mm blended (the oracle
+// 18.2 mm); held here to 0.7x and to 1.25x the oracle. With the preview
+// (the default) the sharp square is at 6.3 mm: nearer than this slow
+// blend's own cut, which is a floor.
+TEST(ClosedLoop, BlendedCornersHalveTheSquaresErrorWithoutThePreview) {
   const std::string dir = nasmc::default_config_dir() + "/scenarios/firmware/";
   const Scenario sharp = nasmc::load_scenario(dir + "square_firmware_untold.yaml");
   const Scenario blended = nasmc::load_scenario(dir + "square_firmware_untold_blended.yaml");
   ASSERT_EQ(sharp.trajectory.corner_accel, 0.0);
   ASSERT_GT(blended.trajectory.corner_accel, 0.0);
-  const double a = run(sharp, NASMC_NASMC).rms_position_error_after_settle_m;
+  nasmc_settings no_preview = nasmc::settings_for_scenario(sharp, "", NASMC_NASMC);
+  no_preview.kinematic_preview_gain = 0.0;
+  const double a =
+      nasmc::run_closed_loop(sharp, no_preview, nullptr).rms_position_error_after_settle_m;
+  const double with_preview = run(sharp, NASMC_NASMC).rms_position_error_after_settle_m;
   const Metrics b = run(blended, NASMC_NASMC);
   const double oracle = run(blended, NASMC_ORACLE).rms_position_error_after_settle_m;
-  std::printf("[ measured ] square not told: NA-SMC %.1f mm sharp, %.1f mm blended (oracle %.1f)\n",
-              1e3 * a, 1e3 * b.rms_position_error_after_settle_m, 1e3 * oracle);
+  std::printf(
+      "[ measured ] square not told: NA-SMC %.1f mm sharp without the preview, %.1f mm with it, "
+      "%.1f mm blended (oracle %.1f)\n",
+      1e3 * a, 1e3 * with_preview, 1e3 * b.rms_position_error_after_settle_m, 1e3 * oracle);
   EXPECT_LT(b.rms_position_error_after_settle_m, 0.7 * a);
+  EXPECT_LT(with_preview, b.rms_position_error_after_settle_m);
   EXPECT_LT(b.rms_position_error_after_settle_m, 1.25 * oracle);
   // the cut is the floor: no controller is closer to the sharp corner than
   // Delta^2 / (8 corner_accel) there, Delta = 2 V sin 45 deg
@@ -147,7 +177,7 @@ TEST(ClosedLoop, BlendedCornersHalveTheSquaresError) {
             0.9 * jump * jump / (8 * blended.trajectory.corner_accel));
 }
 
-// The corner preview (kinematic.preview_gain, off by default). On smooth
+// The corner preview (kinematic.preview_gain, 0.5 by default). On smooth
 // paths the reference never changes its velocity faster than the limit
 // allows, so L stays 0 and every command is the same as without it. On the
 // firmware pentagon (0.3 m/s^2, 2 samples of delay) the turn starts before

@@ -344,30 +344,38 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
   for (int k = 0; k < kClasses; ++k) EXPECT_EQ(per_class[k], kCasesPerClass) << k;
 }
 
-// Polygons where the NA-SMC, told the firmware's limits, spends most of
-// each side recovering from the last corner (within 20 mm 0-25 % of the
-// time on seed 1; the corner bound allows 10-18 mm): with the corners
-// blended at 0.4 of the linear limit it is within 20 mm 55-81 % of the
-// time and its RMS against the sharp path falls to a quarter or a third.
+// Polygons where the NA-SMC, told the firmware's limits and without the
+// corner preview, spends most of each side recovering from the last corner
+// (within 20 mm 0-25 % of the time on seed 1; the corner bound allows
+// 10-18 mm). With the corners blended at 0.4 of the linear limit (and the
+// preview, the default) it is within 20 mm 55-81 % of the time, and its RMS
+// against the sharp path is less than half of what it was.
 TEST(SweepNasmc, BlendedCornersEndTheLimitCyclesOfReachablePolygons) {
   for (int index : {0, 40, 152}) {
     const nasmc::SweepCase c = nasmc::draw_sweep_case(1, index);
     ASSERT_EQ(c.klass, SweepClass::kPolygon);
-    const nasmc::SweepRun sharp =
-        nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kTold), NASMC_NASMC);
+    const nasmc::Scenario told = nasmc::sweep_scenario(c, SweepMode::kTold);
+    nasmc_settings no_preview = nasmc::settings_for_scenario(told, "", NASMC_NASMC);
+    ASSERT_GT(no_preview.kinematic_preview_gain, 0.0);
+    no_preview.kinematic_preview_gain = 0.0;
+    const nasmc::SweepRun before = nasmc::run_sweep(told, no_preview);
+    const nasmc::SweepRun sharp = nasmc::run_sweep(told, NASMC_NASMC);
     const nasmc::SweepRun blended =
         nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kToldBlended), NASMC_NASMC);
     std::printf(
-        "[ measured ] seed 1 case %d: within 20 mm %.0f %% sharp, %.0f %% blended; rms %.1f / %.1f "
-        "mm\n",
-        index, 100 * sharp.share_within, 100 * blended.share_within,
+        "[ measured ] seed 1 case %d: within 20 mm %.0f %% sharp without the preview, %.0f %% "
+        "with it, %.0f %% blended; rms %.1f / %.1f / %.1f mm\n",
+        index, 100 * before.share_within, 100 * sharp.share_within, 100 * blended.share_within,
+        1e3 * before.metrics.rms_position_error_after_settle_m,
         1e3 * sharp.metrics.rms_position_error_after_settle_m,
         1e3 * blended.metrics.rms_position_error_after_settle_m);
     SCOPED_TRACE(c.summary);
-    EXPECT_LT(sharp.share_within, nasmc::kSweepLimitCycleShare);  // the case is what it was
+    EXPECT_LT(before.share_within, nasmc::kSweepLimitCycleShare);  // the case is what it was
     EXPECT_GE(blended.share_within, nasmc::kSweepLimitCycleShare);
     EXPECT_LT(blended.metrics.rms_position_error_after_settle_m,
-              0.5 * sharp.metrics.rms_position_error_after_settle_m);
+              0.5 * before.metrics.rms_position_error_after_settle_m);
+    EXPECT_LT(sharp.metrics.rms_position_error_after_settle_m,
+              before.metrics.rms_position_error_after_settle_m);
     EXPECT_EQ(blended.metrics.nonfinite_outputs, 0);
     EXPECT_EQ(blended.rate_violations, 0);
   }

@@ -113,6 +113,8 @@ struct SweepRun {
 // config_path "" is config/nasmc.yaml. Throws ConfigError.
 SweepRun run_sweep(const Scenario& scenario, nasmc_controller_type type,
                    const std::string& config_path = "");
+// The same with the controller's settings as given.
+SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& settings);
 
 // How close any controller could stay at the reference's corners, from
 // the limits and the robot's response (2) alone (noise left out).

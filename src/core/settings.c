@@ -69,7 +69,7 @@ static void default_loop(nasmc_settings *s)
     s->kinematic_design_accel[0] = 1.0;
     s->kinematic_design_accel[1] = 5.0;
     s->kinematic_design_gain = 0.2;
-    s->kinematic_preview_gain = 0.0;
+    s->kinematic_preview_gain = 0.5;
 
     s->max_speed[0] = 0.75;
     s->max_speed[1] = 1.745;

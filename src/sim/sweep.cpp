@@ -294,7 +294,10 @@ class SweepObserver : public StepObserver {
 
 SweepRun run_sweep(const Scenario& scenario, nasmc_controller_type type,
                    const std::string& config_path) {
-  const nasmc_settings s = settings_for_scenario(scenario, config_path, type);
+  return run_sweep(scenario, settings_for_scenario(scenario, config_path, type));
+}
+
+SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& s) {
   SweepObserver observer(scenario, s);
   const Metrics m = run_closed_loop(scenario, s, &observer);
   SweepRun r = observer.run;
