@@ -239,6 +239,9 @@ typedef struct {
 
 /* Samples over which the limit detector averages accelerations. */
 #define NASMC_DETECT_WINDOW 5
+/* Candidate limits the detector weighs against each other: max_accel
+ * times 0.3^(m / (N - 1)), m = 0..N-1, floored like the detector. */
+#define NASMC_LIMIT_CANDIDATES 6
 
 /* The core's model of the robot's firmware between the command it sends
  * and the speed the wheels are driven to, and what it has learned of it:
@@ -272,6 +275,15 @@ typedef struct {
     double cand_cov[NASMC_MAX_DELAY_STEPS + 1][2];   /* its variance */
     double cand_residual[NASMC_MAX_DELAY_STEPS + 1]; /* a priori errors^2 */
     int delay_candidate, candidate_count;            /* the latest best, samples it kept its side */
+    /* the same lag model at the delay in effect under each candidate
+     * limit, with an offset and x's own gain (theta4 != 1, a speed bias):
+     * a slow robot and a low limit both lag a ramp, but only the right
+     * limit explains the shape of the lag */
+    double limit_applied[NASMC_LIMIT_CANDIDATES][2];
+    double limit_fit[NASMC_LIMIT_CANDIDATES][2][3]; /* dx = a0 v + a1 x + a2 */
+    double limit_cov[NASMC_LIMIT_CANDIDATES][2][3][3];
+    double limit_residual[NASMC_LIMIT_CANDIDATES][2];
+    int raise_run[2]; /* samples a higher candidate explained them clearly better */
 } nasmc_firmware_state;
 
 /* Learning state and memory between steps. Everything reset() clears. */

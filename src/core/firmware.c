@@ -79,6 +79,13 @@ void nasmc_firmware_reset(nasmc_controller *c)
             fw->cand_gain[j][i] = 0.3;
             fw->cand_cov[j][i] = 1.0;
         }
+    for (j = 0; j < NASMC_LIMIT_CANDIDATES; ++j)
+        for (i = 0; i < 2; ++i) {
+            int r;
+            fw->limit_fit[j][i][0] = 0.3;
+            fw->limit_fit[j][i][1] = -0.3;
+            for (r = 0; r < 3; ++r) fw->limit_cov[j][i][r][r] = 1.0;
+        }
 }
 
 void nasmc_firmware_limits_changed(nasmc_controller *c)
@@ -92,6 +99,34 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
         fw->run_peak[i] = 0.0;
     }
     if (c->settings.delay_steps != NASMC_DELAY_AUTO) fw->delay = c->settings.delay_steps;
+}
+
+/* The limit of candidate m (NASMC_LIMIT_CANDIDATES). */
+static double candidate_limit(const nasmc_settings *s, int i, int m)
+{
+    const double share = pow(DETECT_FLOOR, (double)m / (NASMC_LIMIT_CANDIDATES - 1));
+    const double floor = detect_floor(s, i);
+    const double limit = share * s->max_accel[i];
+    return limit > floor ? limit : floor;
+}
+
+/* The candidate whose limit is nearest to limit, on a log scale. */
+static int nearest_candidate(const nasmc_settings *s, int i, double limit)
+{
+    const double m =
+        (NASMC_LIMIT_CANDIDATES - 1) * log(limit / s->max_accel[i]) / log(DETECT_FLOOR);
+    const double r = floor(m + 0.5);
+    if (!(r > 0.0)) return 0;
+    return r < NASMC_LIMIT_CANDIDATES - 1 ? (int)r : NASMC_LIMIT_CANDIDATES - 1;
+}
+
+/* The firmware's clamps at a given rate limit, then magnitude. */
+static double apply_at(const nasmc_controller *c, int i, double u, double previous, double rate)
+{
+    const double step = rate * c->settings.t0;
+    const double lim = c->settings.max_speed[i];
+    double v = nasmc_clamp(u, previous - step, previous + step);
+    return nasmc_clamp(v, -lim, lim);
 }
 
 /* The firmware's clamps: rate from the previous applied command at the
@@ -139,6 +174,9 @@ void nasmc_firmware_commit(nasmc_controller *c, const double u[2])
         for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j)
             fw->cand_applied[j][i] =
                 firmware_apply(c, i, fw->sent[j][i], fw->cand_applied[j][i], NULL);
+        for (j = 0; j < NASMC_LIMIT_CANDIDATES; ++j)
+            fw->limit_applied[j][i] = apply_at(c, i, fw->sent[d][i], fw->limit_applied[j][i],
+                                               candidate_limit(&c->settings, i, j));
     }
 }
 
@@ -249,6 +287,11 @@ static void lower_limit(nasmc_controller *c, int i, double observed)
     double restart = fw->v_hist[NASMC_DETECT_WINDOW][i];
     int j;
     if (!(lowered < fw->accel_limit[i])) return;
+    /* a slow robot lags a ramp too: lower only if the lower limit
+     * explains the speeds better than the one in effect */
+    if (!(fw->limit_residual[nearest_candidate(s, i, lowered)][i] * DELAY_MARGIN <
+          fw->limit_residual[nearest_candidate(s, i, fw->accel_limit[i])][i]))
+        return;
     /* where the firmware's setpoint is if the new limit held over the
      * window: the measured speed on a robot that follows its firmware,
      * ahead of it on one that lags by its own inertia */
@@ -341,6 +384,60 @@ static void detect_limits(nasmc_controller *c)
     }
 }
 
+/* One recursive least squares step of y = a . phi with forgetting;
+ * returns the a priori error. */
+static double fit3(double a[3], double p[3][3], const double phi[3], double y)
+{
+    double pphi[3], denom = DELAY_FORGETTING, err = y;
+    int r, q;
+    for (r = 0; r < 3; ++r) {
+        pphi[r] = p[r][0] * phi[0] + p[r][1] * phi[1] + p[r][2] * phi[2];
+        denom += phi[r] * pphi[r];
+        err -= a[r] * phi[r];
+    }
+    for (r = 0; r < 3; ++r) a[r] += pphi[r] / denom * err;
+    for (r = 0; r < 3; ++r)
+        for (q = 0; q < 3; ++q) {
+            const double v = (p[r][q] - pphi[r] * pphi[q] / denom) / DELAY_FORGETTING;
+            p[r][q] = r == q ? nasmc_clamp(v, 1e-6, 1e3) : nasmc_clamp(v, -1e3, 1e3);
+        }
+    return err;
+}
+
+/* Each candidate limit's lag model at the delay in effect. */
+static void weigh_limits(nasmc_controller *c)
+{
+    nasmc_firmware_state *fw = &c->state.fw;
+    int i, m;
+    if (fw->hist_count < 2) return;
+    for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m)
+        for (i = 0; i < 2; ++i) {
+            const double phi[3] = {fw->limit_applied[m][i], fw->x_hist[1][i], 1.0};
+            const double y = fw->x_hist[0][i] - fw->x_hist[1][i];
+            const double err = fit3(fw->limit_fit[m][i], fw->limit_cov[m][i], phi, y);
+            double r = DELAY_FORGETTING * fw->limit_residual[m][i] + err * err;
+            fw->limit_residual[m][i] = isfinite(r) ? r : 0.0;
+        }
+    for (i = 0; i < 2; ++i) {
+        const int now = nearest_candidate(&c->settings, i, fw->accel_limit[i]);
+        int best = now;
+        for (m = 0; m < now; ++m)
+            if (fw->limit_residual[m][i] < fw->limit_residual[best][i]) best = m;
+        if (best > now - 2 ||
+            !(fw->limit_residual[best][i] * DELAY_MARGIN < fw->limit_residual[now][i])) {
+            fw->raise_run[i] = 0;
+            continue;
+        }
+        /* a higher limit explains the speeds clearly better, for long
+         * enough: the limit in effect was lowered on a slow robot */
+        if (++fw->raise_run[i] >= DELAY_CONFIRM) {
+            const double raised = candidate_limit(&c->settings, i, best + 1);
+            if (raised > fw->accel_limit[i]) fw->accel_limit[i] = raised;
+            fw->raise_run[i] = 0;
+        }
+    }
+}
+
 /* Each candidate delay j predicts x(k) - x(k-1) = b_j (v_j(k-1) - x(k-1))
  * with its own firmware model v_j and a gain b_j fitted online; the
  * candidate whose a priori errors are smallest is the delay. */
@@ -415,10 +512,13 @@ void nasmc_firmware_observe(nasmc_controller *c, const double x[2], int learn[2]
         }
         for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j)
             for (i = 0; i < 2; ++i) fw->cand_applied[j][i] = fw->applied[i];
+        for (j = 0; j < NASMC_LIMIT_CANDIDATES; ++j)
+            for (i = 0; i < 2; ++i) fw->limit_applied[j][i] = fw->applied[i];
         fw->hist_count = 1;
         fw->resync = 0;
     } else {
         push_history(fw, x);
+        weigh_limits(c);
         if (c->settings.detect_limits) detect_limits(c);
         estimate_delay(c);
     }
