@@ -196,6 +196,29 @@ TEST(LimitDetector, RaisesTheLimitWhenTheRobotKeepsUp) {
   EXPECT_EQ(run.ctl.state.fw.limit_judged[0], 1);
 }
 
+// A heavily loaded robot lags a ramp as a lower firmware limit does: the
+// Pioneer 3DX without laser (theta1 0.53 s) at 2.2 times its inertia, told
+// its firmware's 0.65 m/s^2 (seed 1 case 152 of the sweep, where the
+// detector without the candidate limits lowered it to the floor, 0.25).
+// The candidate with the limit told explains its speeds best: kept.
+TEST(LimitDetector, CandidateLimitsKeepAToldLimitOnALoadedRobot) {
+  nasmc_settings s = controller_defaults();
+  s.max_accel[0] = 0.65;
+  nasmc_plant_settings ps = robot(NASMC_ROBOT_P3DX_WITHOUT_LASER, 0.65, 5.0, 0);
+  ps.load_change_count = 1;
+  ps.load_changes[0].time = 20.0;
+  for (double& v : ps.load_changes[0].theta_scale) v = 1.0;
+  ps.load_changes[0].theta_scale[0] = 2.2;
+  ps.load_changes[0].theta_scale[1] = 1.7;
+  ClosedLoop run(s, ps, pentagon(0.385));
+  double lowest = 1e9;
+  run.steps(1500,
+            [&](long, const nasmc_output& out) { lowest = std::fmin(lowest, out.accel_limit[0]); });
+  std::printf("[ measured ] loaded 3DX told 0.65 m/s^2: lowest linear limit in effect %.3f\n",
+              lowest);
+  EXPECT_GE(lowest, 0.8 * s.max_accel[0]);
+}
+
 TEST(LimitDetector, OffKeepsTheConfiguredLimit) {
   nasmc_settings s = controller_defaults();
   s.detect_limits = 0;
