@@ -198,8 +198,8 @@ TEST(LimitDetector, RaisesTheLimitWhenTheRobotKeepsUp) {
 
 // A heavily loaded robot lags a ramp as a lower firmware limit does: the
 // Pioneer 3DX without laser (theta1 0.53 s) at 2.2 times its inertia, told
-// its firmware's 0.65 m/s^2 (seed 1 case 152 of the sweep, where the
-// detector without the candidate limits lowered it to the floor, 0.25).
+// its firmware's 0.65 m/s^2, as on seed 1 case 152 of the sweep. Without
+// the candidate limits the detector lowered it to the floor, 0.25, here.
 // The candidate with the limit told explains its speeds best: kept.
 TEST(LimitDetector, CandidateLimitsKeepAToldLimitOnALoadedRobot) {
   nasmc_settings s = controller_defaults();

@@ -28,12 +28,6 @@ nasmc_controller_type nasmc_controller_type_from_name(const char *name)
     return NASMC_CONTROLLER_TYPE_COUNT;
 }
 
-double nasmc_clamp(double v, double lo, double hi)
-{
-    /* NaN compares false everywhere: it lands on lo, never passes through. */
-    return v >= lo ? (v > hi ? hi : v) : lo;
-}
-
 /* Projection onto ||w|| <= bound (Sec. 4.3): radial, keeps the direction.
  * A row that overflowed has no direction left: it restarts from zero. */
 int nasmc_project_ball(double *w, int n, double bound)

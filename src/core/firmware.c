@@ -59,6 +59,8 @@ static double detect_floor(const nasmc_settings *s, int i)
     return wanted < s->max_accel[i] ? wanted : s->max_accel[i];
 }
 
+static void place_candidates(nasmc_controller *c);
+
 static int delay_setting(const nasmc_settings *s)
 {
     return s->delay_steps == NASMC_DELAY_AUTO ? DELAY_INITIAL : s->delay_steps;
@@ -86,6 +88,7 @@ void nasmc_firmware_reset(nasmc_controller *c)
             fw->limit_fit[j][i][1] = -0.3;
             for (r = 0; r < 3; ++r) fw->limit_cov[j][i][r][r] = 1.0;
         }
+    place_candidates(c);
 }
 
 void nasmc_firmware_limits_changed(nasmc_controller *c)
@@ -99,25 +102,37 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
         fw->run_peak[i] = 0.0;
     }
     if (c->settings.delay_steps != NASMC_DELAY_AUTO) fw->delay = c->settings.delay_steps;
+    place_candidates(c);
 }
 
-/* The limit of candidate m (NASMC_LIMIT_CANDIDATES). */
-static double candidate_limit(const nasmc_settings *s, int i, int m)
+/* Candidate m's limit: max_accel times 0.3^(m / (N - 1)), and that
+ * floored like the detector. Placed at a reset and on new limits, so the
+ * step itself needs no pow or log. */
+static void place_candidates(nasmc_controller *c)
 {
-    const double share = pow(DETECT_FLOOR, (double)m / (NASMC_LIMIT_CANDIDATES - 1));
-    const double floor = detect_floor(s, i);
-    const double limit = share * s->max_accel[i];
-    return limit > floor ? limit : floor;
+    const nasmc_settings *s = &c->settings;
+    nasmc_firmware_state *fw = &c->state.fw;
+    const double ratio = pow(DETECT_FLOOR, 1.0 / (NASMC_LIMIT_CANDIDATES - 1));
+    int i, m;
+    for (i = 0; i < 2; ++i) {
+        const double floor = detect_floor(s, i);
+        double grid = s->max_accel[i];
+        for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m, grid *= ratio) {
+            fw->limit_grid[m][i] = grid;
+            fw->limit_of[m][i] = grid > floor ? grid : floor;
+        }
+    }
 }
 
-/* The candidate whose limit is nearest to limit, on a log scale. */
-static int nearest_candidate(const nasmc_settings *s, int i, double limit)
+/* The candidate whose unfloored limit is nearest to limit, on a log
+ * scale: past the geometric midpoint to the next, the next. */
+static int nearest_candidate(const nasmc_firmware_state *fw, int i, double limit)
 {
-    const double m =
-        (NASMC_LIMIT_CANDIDATES - 1) * log(limit / s->max_accel[i]) / log(DETECT_FLOOR);
-    const double r = floor(m + 0.5);
-    if (!(r > 0.0)) return 0;
-    return r < NASMC_LIMIT_CANDIDATES - 1 ? (int)r : NASMC_LIMIT_CANDIDATES - 1;
+    int m = 0;
+    while (m + 1 < NASMC_LIMIT_CANDIDATES &&
+           limit * limit < fw->limit_grid[m][i] * fw->limit_grid[m + 1][i])
+        ++m;
+    return m;
 }
 
 /* The firmware's clamps at a given rate limit, then magnitude. */
@@ -175,8 +190,8 @@ void nasmc_firmware_commit(nasmc_controller *c, const double u[2])
             fw->cand_applied[j][i] =
                 firmware_apply(c, i, fw->sent[j][i], fw->cand_applied[j][i], NULL);
         for (j = 0; j < NASMC_LIMIT_CANDIDATES; ++j)
-            fw->limit_applied[j][i] = apply_at(c, i, fw->sent[d][i], fw->limit_applied[j][i],
-                                               candidate_limit(&c->settings, i, j));
+            fw->limit_applied[j][i] =
+                apply_at(c, i, fw->sent[d][i], fw->limit_applied[j][i], fw->limit_of[j][i]);
     }
 }
 
@@ -289,8 +304,8 @@ static void lower_limit(nasmc_controller *c, int i, double observed)
     if (!(lowered < fw->accel_limit[i])) return;
     /* a slow robot lags a ramp too: lower only if the lower limit
      * explains the speeds better than the one in effect */
-    if (!(fw->limit_residual[nearest_candidate(s, i, lowered)][i] * DELAY_MARGIN <
-          fw->limit_residual[nearest_candidate(s, i, fw->accel_limit[i])][i]))
+    if (!(fw->limit_residual[nearest_candidate(fw, i, lowered)][i] * DELAY_MARGIN <
+          fw->limit_residual[nearest_candidate(fw, i, fw->accel_limit[i])][i]))
         return;
     /* where the firmware's setpoint is if the new limit held over the
      * window: the measured speed on a robot that follows its firmware,
@@ -419,7 +434,7 @@ static void weigh_limits(nasmc_controller *c)
             fw->limit_residual[m][i] = isfinite(r) ? r : 0.0;
         }
     for (i = 0; i < 2; ++i) {
-        const int now = nearest_candidate(&c->settings, i, fw->accel_limit[i]);
+        const int now = nearest_candidate(fw, i, fw->accel_limit[i]);
         int best = now;
         for (m = 0; m < now; ++m)
             if (fw->limit_residual[m][i] < fw->limit_residual[best][i]) best = m;
@@ -431,7 +446,7 @@ static void weigh_limits(nasmc_controller *c)
         /* a higher limit explains the speeds clearly better, for long
          * enough: the limit in effect was lowered on a slow robot */
         if (++fw->raise_run[i] >= DELAY_CONFIRM) {
-            const double raised = candidate_limit(&c->settings, i, best + 1);
+            const double raised = fw->limit_of[best + 1][i];
             if (raised > fw->accel_limit[i]) fw->accel_limit[i] = raised;
             fw->raise_run[i] = 0;
         }

@@ -77,7 +77,12 @@ int nasmc_project_ball(double *w, int n, double bound);
 /* P = p0 I. */
 void nasmc_rls_reset(double p[NASMC_RLS_PARAMS][NASMC_RLS_PARAMS], double p0);
 
-double nasmc_clamp(double v, double lo, double hi);
+/* v within [lo, hi]. NaN compares false everywhere: it lands on lo, never
+ * passes through. Inline: the firmware model calls it on every candidate. */
+static inline double nasmc_clamp(double v, double lo, double hi)
+{
+    return v >= lo ? (v > hi ? hi : v) : lo;
+}
 
 /* NASMC_ERR_INVALID_SETTING, with the message in info if not NULL. */
 nasmc_error nasmc_fail(nasmc_error_info *info, const char *fmt, ...);
