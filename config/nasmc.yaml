@@ -23,8 +23,8 @@ kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
                            # looks L = round(gain jump / (limit T0)) samples further on (at most the
                            # samples given beyond the delay), at the pose the robot reaches holding its
                            # predicted speeds: the turn starts before the corner; smooth paths keep L = 0.
-                           # Off by default: at 0.5 the sweep's limit cycles fall by 41 %, but the peers
-                           # gain more from it than the NA-SMC (README, "Corner preview")
+                           # Chosen among 0, 0.3, 0.5, 0.7, 1.0 on the sweep's seeds 1, 3, 4: the NA-SMC's
+                           # limit cycles fall by 39-44 %, fewest runs above 1.5x (README, "Corner preview")
 
 limits:                    # applied to x_ref and to the command u
   max_speed: [0.75, 1.745] # [m/s, rad/s]: 0.75 m/s, 100 deg/s
