@@ -136,7 +136,7 @@ typedef struct {
      * ref_count - 3 - d (the samples given beyond the delay: the reference
      * is never extrapolated for it, and the sweep's reach bound holds);
      * L then falls by at most one a sample.
-     * 0 = off. [-], in [0, 2] */
+     * 0.5 by default, 0 = off. [-], in [0, 2] */
     double kinematic_preview_gain;
 
     /* Limits of the robot, applied to x_ref and to u. */
