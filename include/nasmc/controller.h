@@ -279,8 +279,7 @@ typedef struct {
      * limit, with an offset and x's own gain (theta4 != 1, a speed bias):
      * a slow robot and a low limit both lag a ramp, but only the right
      * limit explains the shape of the lag */
-    double limit_grid[NASMC_LIMIT_CANDIDATES][2]; /* max_accel 0.3^(m/(N-1)) */
-    double limit_of[NASMC_LIMIT_CANDIDATES][2];   /* the same, floored */
+    double limit_grid[NASMC_LIMIT_CANDIDATES][2]; /* max_accel 0.3^(m/(N-1)), unfloored */
     double limit_applied[NASMC_LIMIT_CANDIDATES][2];
     double limit_fit[NASMC_LIMIT_CANDIDATES][2][3]; /* dx = a0 v + a1 x + a2 */
     double limit_cov[NASMC_LIMIT_CANDIDATES][2][3][3];

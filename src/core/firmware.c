@@ -105,23 +105,25 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
     place_candidates(c);
 }
 
-/* Candidate m's limit: max_accel times 0.3^(m / (N - 1)), and that
- * floored like the detector. Placed at a reset and on new limits, so the
- * step itself needs no pow or log. */
+/* Candidate m's limit before the floor: max_accel times 0.3^(m / (N - 1)).
+ * Placed at a reset and on new limits, so the step needs no pow. */
 static void place_candidates(nasmc_controller *c)
 {
-    const nasmc_settings *s = &c->settings;
     nasmc_firmware_state *fw = &c->state.fw;
     const double ratio = pow(DETECT_FLOOR, 1.0 / (NASMC_LIMIT_CANDIDATES - 1));
     int i, m;
     for (i = 0; i < 2; ++i) {
-        const double floor = detect_floor(s, i);
-        double grid = s->max_accel[i];
-        for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m, grid *= ratio) {
-            fw->limit_grid[m][i] = grid;
-            fw->limit_of[m][i] = grid > floor ? grid : floor;
-        }
+        double grid = c->settings.max_accel[i];
+        for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m, grid *= ratio) fw->limit_grid[m][i] = grid;
     }
+}
+
+/* Candidate m's limit, floored like the detector. */
+static double candidate_limit(const nasmc_controller *c, int i, int m)
+{
+    const double grid = c->state.fw.limit_grid[m][i];
+    const double floor = detect_floor(&c->settings, i);
+    return grid > floor ? grid : floor;
 }
 
 /* The candidate whose unfloored limit is nearest to limit, on a log
@@ -135,13 +137,13 @@ static int nearest_candidate(const nasmc_firmware_state *fw, int i, double limit
     return m;
 }
 
-/* The firmware's clamps at a given rate limit, then magnitude. */
+/* The firmware's clamps at a rate limit: rate from the previous applied
+ * command, then magnitude. */
 static double apply_at(const nasmc_controller *c, int i, double u, double previous, double rate)
 {
     const double step = rate * c->settings.t0;
     const double lim = c->settings.max_speed[i];
-    double v = nasmc_clamp(u, previous - step, previous + step);
-    return nasmc_clamp(v, -lim, lim);
+    return nasmc_clamp(nasmc_clamp(u, previous - step, previous + step), -lim, lim);
 }
 
 /* The firmware's clamps: rate from the previous applied command at the
@@ -149,10 +151,7 @@ static double apply_at(const nasmc_controller *c, int i, double u, double previo
 static double firmware_apply(const nasmc_controller *c, int i, double u, double previous,
                              int *clamped)
 {
-    const double step = c->state.fw.accel_limit[i] * c->settings.t0;
-    const double lim = c->settings.max_speed[i];
-    double v = nasmc_clamp(u, previous - step, previous + step);
-    v = nasmc_clamp(v, -lim, lim);
+    const double v = apply_at(c, i, u, previous, c->state.fw.accel_limit[i]);
     if (clamped) *clamped = fabs(v - u) > 1e-12;
     return v;
 }
@@ -189,9 +188,11 @@ void nasmc_firmware_commit(nasmc_controller *c, const double u[2])
         for (j = 0; j <= NASMC_MAX_DELAY_STEPS; ++j)
             fw->cand_applied[j][i] =
                 firmware_apply(c, i, fw->sent[j][i], fw->cand_applied[j][i], NULL);
-        for (j = 0; j < NASMC_LIMIT_CANDIDATES; ++j)
-            fw->limit_applied[j][i] =
-                apply_at(c, i, fw->sent[d][i], fw->limit_applied[j][i], fw->limit_of[j][i]);
+        /* the candidate limits serve only the detector */
+        if (c->settings.detect_limits)
+            for (j = 0; j < NASMC_LIMIT_CANDIDATES; ++j)
+                fw->limit_applied[j][i] = apply_at(c, i, fw->sent[d][i], fw->limit_applied[j][i],
+                                                   candidate_limit(c, i, j));
     }
 }
 
@@ -446,7 +447,7 @@ static void weigh_limits(nasmc_controller *c)
         /* a higher limit explains the speeds clearly better, for long
          * enough: the limit in effect was lowered on a slow robot */
         if (++fw->raise_run[i] >= DELAY_CONFIRM) {
-            const double raised = fw->limit_of[best + 1][i];
+            const double raised = candidate_limit(c, i, best + 1);
             if (raised > fw->accel_limit[i]) fw->accel_limit[i] = raised;
             fw->raise_run[i] = 0;
         }
@@ -533,8 +534,10 @@ void nasmc_firmware_observe(nasmc_controller *c, const double x[2], int learn[2]
         fw->resync = 0;
     } else {
         push_history(fw, x);
-        weigh_limits(c);
-        if (c->settings.detect_limits) detect_limits(c);
+        if (c->settings.detect_limits) {
+            weigh_limits(c);
+            detect_limits(c);
+        }
         estimate_delay(c);
     }
     for (i = 0; i < 2; ++i) {
