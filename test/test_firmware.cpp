@@ -2,6 +2,7 @@
 // the acceleration limit it was not told, the command delay it estimates,
 // what it refuses to learn from, and the reference governor's bounds.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -393,6 +394,48 @@ TEST(Predictor, DelayCostsLittleWhenPredicted) {
     }
     EXPECT_LT(rms[1], 2.0 * rms[0] + 0.002)
         << nasmc_controller_type_name(type) << " " << rms[0] << " " << rms[1];
+  }
+}
+
+// A speed bias (a drag the model does not know) through a delay of 2: the
+// prediction across the delay carries the model's error twice, and an
+// integral of the predicted error would leave it as an offset (sweep seed
+// 3 case 45: the oracle 42 mm, smc and pid 137 mm). The integrals add the
+// mean error of the predictions, so every law with an integral holds the
+// circle as closely as the noise lets it.
+TEST(Predictor, ASpeedBiasThroughTheDelayLeavesNoOffset) {
+  for (nasmc_controller_type type : {NASMC_NASMC, NASMC_ORACLE, NASMC_SMC, NASMC_PID}) {
+    nasmc_settings s = controller_defaults();
+    s.type = type;
+    s.max_accel[0] = 0.35;
+    s.max_accel[1] = 4.4;
+    s.delay_steps = 2;
+    nasmc_plant_settings p = robot(NASMC_ROBOT_P3DX_WITHOUT_LASER, 0.35, 4.4, 2);
+    p.speed_bias[0] = -0.019;
+    p.speed_bias[1] = -0.0043;
+    p.initial_pose[0] = 0.0;
+    nasmc_trajectory t;
+    nasmc_trajectory_default(&t);
+    t.type = NASMC_TRAJ_CIRCLE;
+    t.radius = 1.5;
+    t.center[0] = 0.0;
+    t.center[1] = 1.5;
+    t.speed = 0.4;
+    ClosedLoop run(s, p, t);
+    double sq = 0;
+    long n = 0;
+    run.steps(1000, [&](long k, const nasmc_output&) {
+      if (k < 500) return;
+      double r[2];
+      nasmc_trajectory_eval(&run.traj, k * kT0, r);
+      const double e = std::hypot(r[0] - run.plant.point[0], r[1] - run.plant.point[1]);
+      sq += e * e;
+      ++n;
+    });
+    const double rms = std::sqrt(sq / n);
+    std::printf("[ measured ] %s: RMS %.1f mm after 50 s\n", nasmc_controller_type_name(type),
+                1e3 * rms);
+    EXPECT_LT(rms, 0.01) << nasmc_controller_type_name(type);
   }
 }
 

@@ -292,13 +292,20 @@ typedef struct {
     double w_f[2][NASMC_NEURONS];
     double w_g[2];
     double w_delta[2][NASMC_NEURONS];
-    double e_sum[2];                /* sum_{i<k} e(i) T0 of (6); PID: of e_p = -e */
-    double x_prev[2];               /* x(k-1) */
-    double u_prev[2];               /* u(k-1), as sent */
-    double s_prev[2];               /* S(k-1) */
-    double x_pred[2];               /* x_hat(k) predicted at k-1 with the applied v(k-1) */
-    double x_ref_next_prev[2];      /* x_ref(k+1) of step k-1: RBF input of
-                                       the rollout across the delay */
+    double e_sum[2];           /* sum_{i<k} e(i) T0 of (6); PID: of e_p = -e */
+    double x_prev[2];          /* x(k-1) */
+    double u_prev[2];          /* u(k-1), as sent */
+    double s_prev[2];          /* S(k-1) */
+    double x_pred[2];          /* x_hat(k) predicted at k-1 with the applied v(k-1) */
+    double x_ref_next_prev[2]; /* x_ref(k+1) of step k-1: RBF input of
+                                  the rollout across the delay */
+    /* x(k+d) as predicted at steps k-1 .. k-D, and the mean of
+     * x(k) minus the prediction made for it: the integral of (6) adds it
+     * to e, so a model error in the prediction across the delay (a speed
+     * bias, a load) does not stay as an offset */
+    double x_ahead_sent[NASMC_MAX_DELAY_STEPS][2];
+    int x_ahead_sent_count;
+    double prediction_bias[2];
     double phi_prev[NASMC_NEURONS]; /* phi(x_bar(k-1)) */
     double psi_prev[NASMC_NEURONS]; /* psi(S_bar(k-1)) */
     double e_p_prev[2];             /* PID: previous speed error */

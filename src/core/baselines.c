@@ -52,7 +52,7 @@ static void after_limit_pid(nasmc_controller *c, const nasmc_step_context *ctx,
     int i;
     for (i = 0; i < 2; ++i) {
         const double ep = -ctx->e[i];
-        if (!clipped[i]) st->e_sum[i] += ep * s->t0; /* anti-windup */
+        if (!clipped[i]) st->e_sum[i] -= ctx->e_integrated[i] * s->t0; /* anti-windup */
         st->e_p_prev[i] = ep;
     }
 }

@@ -327,6 +327,7 @@ void nasmc_controller_notify_stopped(nasmc_controller *c)
     st->u_prev[0] = st->u_prev[1] = 0.0;
     st->clipped_prev[0] = st->clipped_prev[1] = 0;
     st->have_prev = 0;
+    st->x_ahead_sent_count = 0;
 }
 
 static void fill_firmware_outputs(const nasmc_controller *c, nasmc_output *out)
@@ -359,6 +360,7 @@ static void reject(nasmc_controller *c, nasmc_output *out)
     st->u_prev[0] = st->u_prev[1] = 0.0;
     st->clipped_prev[0] = st->clipped_prev[1] = 0;
     st->have_prev = 0;
+    st->x_ahead_sent_count = 0;
     fill_firmware_outputs(c, out);
 }
 
@@ -477,6 +479,7 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
     double v[NASMC_MAX_DELAY_STEPS][2], point[3], point_next[3], r0[2], r1[2], r2[2];
     const int d = nasmc_firmware_in_flight(c, v);
     int i, j, lead;
+    ctx->delay = d;
     point[0] = in->pose[0] + s->a * cos(in->pose[2]);
     point[1] = in->pose[1] + s->a * sin(in->pose[2]);
     point[2] = in->pose[2];
@@ -510,6 +513,7 @@ static void speed_error(const nasmc_controller *c, const nasmc_input *in, nasmc_
                         nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
+    const int d = ctx->delay;
     int i;
     for (i = 0; i < 2; ++i) {
         const double lim = s->max_speed[i];
@@ -520,6 +524,11 @@ static void speed_error(const nasmc_controller *c, const nasmc_input *in, nasmc_
         ctx->e[i] = ctx->x[i] - ctx->x_ref[i];
         ctx->s[i] = ctx->e[i] + s->lambda[i] * c->state.e_sum[i];
         ctx->learn[i] = ctx->learn[i] && !in->freeze_adaptation;
+        /* The prediction across the delay carries the model's error d
+         * times (a speed bias, a load): an integral of e alone would hold
+         * that offset in place; with the predictions' mean error added it
+         * sums what the robot really did (a Smith predictor's correction). */
+        ctx->e_integrated[i] = ctx->e[i] + (d > 0 ? c->state.prediction_bias[i] : 0.0);
     }
     ctx->freeze = in->freeze_adaptation;
 }
@@ -564,18 +573,30 @@ static void limit_command(const nasmc_controller *c, const nasmc_step_context *c
     }
 }
 
+/* Weight of the newest d-sample prediction error in its running mean:
+ * about 1 s of memory at T0 = 0.1 s, long against noise, short against a
+ * load change. 0.03-1.0 gave the sweep's tuning seeds within a few percent
+ * of each other; 0.1 suits pid best and the sliding laws as well. */
+#define PREDICTION_BIAS_RATE 0.1
 /* The memories of step k for step k+1, and the outputs of the context. */
 static void remember_step(nasmc_controller *c, const nasmc_law *law, const nasmc_input *in,
                           const nasmc_step_context *ctx, const int clipped[2], nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
-    int i;
+    int i, j;
     for (i = 0; i < 2; ++i) {
         /* Anti-windup: a clipped channel, or one whose robot does not
          * follow the model, does not integrate its error. */
         if (!law->own_integral && !clipped[i] && !nasmc_firmware_lagging(c, i))
-            st->e_sum[i] += ctx->e[i] * s->t0;
+            st->e_sum[i] += ctx->e_integrated[i] * s->t0;
+        if (ctx->delay > 0 && st->x_ahead_sent_count >= ctx->delay)
+            st->prediction_bias[i] +=
+                PREDICTION_BIAS_RATE *
+                (ctx->x_meas[i] - st->x_ahead_sent[ctx->delay - 1][i] - st->prediction_bias[i]);
+        for (j = NASMC_MAX_DELAY_STEPS - 1; j > 0; --j)
+            st->x_ahead_sent[j][i] = st->x_ahead_sent[j - 1][i];
+        st->x_ahead_sent[0][i] = ctx->x[i];
         st->x_prev[i] = in->speed[i];
         st->u_prev[i] = out->u[i];
         st->clipped_prev[i] = clipped[i];
@@ -584,6 +605,7 @@ static void remember_step(nasmc_controller *c, const nasmc_law *law, const nasmc
         out->x_ref_next[i] = ctx->x_ref_next[i];
         out->e[i] = ctx->e[i];
     }
+    if (st->x_ahead_sent_count < NASMC_MAX_DELAY_STEPS) st->x_ahead_sent_count++;
 }
 
 /* Reference governor: when the robot cannot keep up (commands clipped

@@ -7,18 +7,21 @@
 /* What every law gets: the state d samples ahead (the measured one when
  * d = 0) and both speed references. */
 typedef struct {
-    const double *x;       /* x(k+d), predicted */
-    double x_prev[2];      /* x(k+d-1) */
-    double v_prev[2];      /* v(k+d-1): the command applied just before u(k) */
-    double x_ref[2];       /* x_ref(k), within max_speed */
-    double x_ref_next[2];  /* x_ref(k+1), within max_speed */
-    double e[2];           /* x(k) - x_ref(k) */
-    double s[2];           /* S(k) of (6); the sliding laws' only */
-    int freeze;            /* no adaptation this step */
-    int learn[2];          /* the sample x(k) may teach that channel */
-    double x_meas[2];      /* x(k) as measured */
-    double x_meas_prev[2]; /* x(k-1) */
-    double v_meas_prev[2]; /* v(k-1): the command that produced x(k) */
+    const double *x;        /* x(k+d), predicted */
+    double x_prev[2];       /* x(k+d-1) */
+    double v_prev[2];       /* v(k+d-1): the command applied just before u(k) */
+    double x_ref[2];        /* x_ref(k), within max_speed */
+    double x_ref_next[2];   /* x_ref(k+1), within max_speed */
+    double e[2];            /* x(k) - x_ref(k) */
+    double e_integrated[2]; /* what the integrals sum: e plus the mean error
+                               of the predictions across the delay */
+    int delay;              /* d in effect */
+    double s[2];            /* S(k) of (6); the sliding laws' only */
+    int freeze;             /* no adaptation this step */
+    int learn[2];           /* the sample x(k) may teach that channel */
+    double x_meas[2];       /* x(k) as measured */
+    double x_meas_prev[2];  /* x(k-1) */
+    double v_meas_prev[2];  /* v(k-1): the command that produced x(k) */
 } nasmc_step_context;
 
 /* One sample of a law's own model of the robot, as the rollout across the
