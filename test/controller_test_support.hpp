@@ -99,15 +99,6 @@ inline nasmc_trajectory circle() {
   return t;
 }
 
-// The core's condition for the faster reaching rate near S = 0, from its
-// delay estimator's state after a step: delay 0, and it fits best.
-inline bool firmware_no_delay(const nasmc_controller& c) {
-  if (c.state.fw.delay != 0) return false;
-  for (int j = 1; j <= NASMC_MAX_DELAY_STEPS; ++j)
-    if (!(c.state.fw.cand_residual[0] < c.state.fw.cand_residual[j])) return false;
-  return true;
-}
-
 inline nasmc_input make_input(const nasmc_odometry& o, const nasmc_trajectory& t, long k) {
   nasmc_input in;
   nasmc_input_fill(&in, o.pose, o.speed, &t, k * kT0, kT0);

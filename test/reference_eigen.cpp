@@ -392,10 +392,10 @@ const Output& NasmcReference::step(const nasmc_input& in) {
   sg << sgn(s(0), 0), sgn(s(1), 1);
   VectorXd u(2);
   const VectorXd e_p = x_ref - x;
-  // alpha in effect: with no delay, alpha (1 + (gain - 1) / (1 + (S /
-  // width)^2)), at most 1 / T0.
+  // alpha in effect: alpha (1 + (gain - 1) / (1 + (S / width)^2)), at
+  // most 1 / T0.
   VectorXd alpha = alpha_;
-  for (int i = 0; i < 2 && no_delay_; ++i) {
+  for (int i = 0; i < 2; ++i) {
     const double r = s(i) / st_.alpha_near_width[i];
     alpha(i) =
         std::min(alpha_(i) * (1.0 + (st_.alpha_near_gain[i] - 1.0) / (1.0 + r * r)), 1.0 / t0);

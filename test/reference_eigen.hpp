@@ -89,10 +89,6 @@ class NasmcReference {
   const Output& step(const nasmc_input& in);
   const Output& output() const { return out_; }
   void set_oracle_theta(const nasmc_theta& theta);
-  // Whether the next step takes the faster reaching rate near S = 0: the
-  // core's delay estimate decides it (delay 0 and no longer delay fitting
-  // as well), which this reference does not model.
-  void set_no_delay(bool no_delay) { no_delay_ = no_delay; }
   // Whether the core's limit detector has put the linear limit in effect
   // to the test: until then the linear command keeps (16)'s division by g.
   void set_linear_limit_judged(bool judged) { linear_limit_judged_ = judged; }
@@ -122,7 +118,6 @@ class NasmcReference {
   VectorXd w_g_, e_sum_, x_prev_, u_prev_, s_prev_, x_pred_, phi_prev_, psi_prev_;
   VectorXd e_p_prev_;
   Eigen::VectorXi clipped_prev_;
-  bool no_delay_ = false;
   bool linear_limit_judged_ = false;
   // Firmware model with the delay fixed at 0 and the limit detector off:
   // u_prev_ is then v(k-1), the command the firmware applied; quiet_

@@ -121,7 +121,7 @@ TEST(ControllerStep, AdaptiveWithTrueThetaContractsSpeedErrorByOneMinusKT0) {
   EXPECT_EQ(checked, 299);
 }
 
-// alpha of (11) in effect at delay 0: alpha (1 + (gain - 1) / (1 + (S/w)^2)).
+// alpha of (11) in effect: alpha (1 + (gain - 1) / (1 + (S/w)^2)).
 double alpha_in_effect(const nasmc_settings& s, int i, double surface) {
   const double r = surface / s.alpha_near_width[i];
   return s.alpha[i] * (1.0 + (s.alpha_near_gain[i] - 1.0) / (1.0 + r * r));
@@ -130,7 +130,7 @@ double alpha_in_effect(const nasmc_settings& s, int i, double surface) {
 TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
   // With the true f and g, no disturbance and nothing clipped, (13) makes
   // S(k+1) - S(k) = -alpha T0 S(k) - eta T0 sign(S(k)), eq. (11), with
-  // the alpha in effect: larger near S = 0 when there is no delay.
+  // the alpha in effect: larger near S = 0.
   nasmc_settings s = default_settings(NASMC_ORACLE);
   s.robust_enabled = 0;
   s.oracle_theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITH_COMPUTER);
@@ -143,8 +143,7 @@ TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
   ps.initial_pose[1] = 0.1;
   Loop loop(s, ps, circle());
   double prev_s[2] = {0, 0};
-  bool prev_no_delay = false;
-  int faster = 0;
+  int near = 0;
   loop.run(200, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
     ASSERT_EQ(out.status & (NASMC_STATUS_SPEED_LIMITED | NASMC_STATUS_ACCEL_LIMITED |
                             NASMC_STATUS_REF_LIMITED),
@@ -153,31 +152,33 @@ TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
     if (k > 0) {
       for (int i = 0; i < 2; ++i) {
         const double sg = (prev_s[i] > 0) - (prev_s[i] < 0);
-        const double alpha = prev_no_delay ? alpha_in_effect(s, i, prev_s[i]) : s.alpha[i];
+        const double alpha = alpha_in_effect(s, i, prev_s[i]);
+        near += alpha > 1.5 * s.alpha[i];
         const double want = prev_s[i] - alpha * kT0 * prev_s[i] - s.eta[i] * kT0 * sg;
         EXPECT_NEAR(out.s[i], want, 1e-9) << k << " " << i;
       }
     }
     prev_s[0] = out.s[0];
     prev_s[1] = out.s[1];
-    prev_no_delay = firmware_no_delay(loop.ctl);
-    faster += prev_no_delay;
   });
-  EXPECT_GT(faster, 100);  // the robot has no delay: mostly the faster rate
+  EXPECT_GT(near, 100);  // most samples near S = 0: the faster rate is tested
 }
 
-TEST(ControllerStep, TheFasterRateNearTheSurfaceActsOnlyWithoutDelay) {
-  // After 10 s on a robot without delay, one more step from a copy of the
-  // controller with alpha_near_gain 1: the commands differ by (g - 1)
-  // alpha T0 S / (1 + (S/w)^2) / g_hat on the linear channel while the
-  // estimate says "no delay", and not at all with delay_steps fixed at 1.
-  auto one_step_apart = [](int delay_steps, bool* no_delay, double* s_lin) {
+TEST(ControllerStep, TheFasterRateNearTheSurfaceActsAtEveryDelay) {
+  // After 10 s, one more step from a copy of the controller with
+  // alpha_near_gain 1: the commands differ by (g - 1) alpha T0 S /
+  // (1 + (S/w)^2) / g_hat on the linear channel, with no delay and with
+  // delay_steps fixed at 1 alike (the rate acts on the prediction across
+  // the delay).
+  auto one_step_apart = [](int delay_steps, double* s_lin) {
     nasmc_settings s = default_settings(NASMC_ORACLE);
     s.robust_enabled = 0;  // Delta of (46) depends on alpha too
     s.delay_steps = delay_steps;
     s.alpha_near_gain[0] = 3.0;
     s.alpha_near_width[0] = 1.0;  // the whole loop inside the region
-    Loop loop(s, nominal_plant(), circle());
+    nasmc_plant_settings ps = nominal_plant();
+    ps.delay_steps = delay_steps;
+    Loop loop(s, ps, circle());
     loop.run(100, nullptr, nullptr);
     nasmc_odometry o;
     nasmc_plant_measure(&loop.plant, &o);
@@ -188,22 +189,18 @@ TEST(ControllerStep, TheFasterRateNearTheSurfaceActsOnlyWithoutDelay) {
     nasmc_controller_step(&faster, &in, &out_faster);
     nasmc_controller_step(&plain, &in, &out_plain);
     EXPECT_EQ(out_faster.s[0], out_plain.s[0]);
-    *no_delay = firmware_no_delay(faster);
     *s_lin = out_plain.s[0];
     const double r = out_plain.s[0] / s.alpha_near_width[0];
     const double want =
         -(3.0 - 1.0) * s.alpha[0] * kT0 * out_plain.s[0] / (1.0 + r * r) / out_plain.g_hat[0];
     return std::make_pair(out_faster.u[0] - out_plain.u[0], want);
   };
-  bool no_delay = false;
-  double s_lin = 0.0;
-  const auto at_zero = one_step_apart(0, &no_delay, &s_lin);
-  ASSERT_TRUE(no_delay);
-  ASSERT_GT(std::fabs(s_lin), 1e-4);
-  EXPECT_NEAR(at_zero.first, at_zero.second, 1e-12);
-  const auto at_one = one_step_apart(1, &no_delay, &s_lin);
-  EXPECT_FALSE(no_delay);
-  EXPECT_EQ(at_one.first, 0.0);
+  for (int delay : {0, 1}) {
+    double s_lin = 0.0;
+    const auto d = one_step_apart(delay, &s_lin);
+    ASSERT_GT(std::fabs(s_lin), 1e-4) << delay;
+    EXPECT_NEAR(d.first, d.second, 1e-12) << delay;
+  }
 }
 
 TEST(ControllerStep, FarFromTheSurfaceASluggishRobotIsPushedAsIfFaster) {

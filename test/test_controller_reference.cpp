@@ -36,7 +36,6 @@ void lockstep(const nasmc_settings& s, const nasmc_plant_settings& ps, const nas
   bool stopped = false;
   loop.run(steps, edit, [&](long k, const nasmc_input& in, const nasmc_output& out) {
     if (loop.feed_oracle) ref.set_oracle_theta(loop.plant.theta_now);
-    ref.set_no_delay(firmware_no_delay(loop.ctl));
     ref.set_linear_limit_judged(loop.ctl.state.fw.limit_judged[0] != 0);
     const nasmc_ref::Output& r = ref.step(in);
     seen |= out.status;

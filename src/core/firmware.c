@@ -218,16 +218,6 @@ int nasmc_firmware_limit_judged(const nasmc_controller *c, int channel)
     return c->state.fw.limit_judged[channel];
 }
 
-int nasmc_firmware_no_delay(const nasmc_controller *c)
-{
-    const nasmc_firmware_state *fw = &c->state.fw;
-    int j;
-    if (fw->delay != 0) return 0;
-    for (j = 1; j <= NASMC_MAX_DELAY_STEPS; ++j)
-        if (!(fw->cand_residual[0] < fw->cand_residual[j])) return 0;
-    return 1;
-}
-
 static void push_history(nasmc_firmware_state *fw, const double x[2])
 {
     int j, i;

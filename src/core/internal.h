@@ -112,9 +112,6 @@ int nasmc_firmware_lagging(const nasmc_controller *c, int channel);
 /* Nonzero once the limit detector has put the channel's limit in effect
  * to the test (a ramp followed, or the limit lowered or raised). */
 int nasmc_firmware_limit_judged(const nasmc_controller *c, int channel);
-/* Nonzero while the delay in effect is 0 and no longer delay explains the
- * robot as well: a robot made sluggish by a load looks delayed first. */
-int nasmc_firmware_no_delay(const nasmc_controller *c);
 
 /* (14) with the reciprocals of scale and sigma^2 precomputed. */
 void nasmc_rbf_eval_cached(const nasmc_rbf *rbf, const double inv_scale[NASMC_RBF_INPUTS],

@@ -241,17 +241,14 @@ static void features(const nasmc_controller *c, const nasmc_step_context *ctx,
                           sbar, psi);
 }
 
-/* alpha_i of (11) in effect: near the surface and with no command delay
- * the loop takes a faster reaching rate (a load step is then met within
- * a few samples), while a corner's large S, or a delay, keeps alpha. A
- * loop with d samples of delay stands a gain per sample of at most
- * 2 sin(pi / (2 (2d + 1))): 2 at d = 0, 1 at d = 1. */
-static double reaching_rate(const nasmc_settings *set, int no_delay, int i, double s)
+/* alpha_i of (11) in effect: near the surface the loop takes a faster
+ * reaching rate (a load step is then met within a few samples), while a
+ * corner's large S keeps alpha. With a command delay the rate acts on the
+ * prediction across it, whose error the integral's correction carries. */
+static double reaching_rate(const nasmc_settings *set, int i, double s)
 {
     const double r = s / set->alpha_near_width[i];
-    double alpha;
-    if (!no_delay) return set->alpha[i];
-    alpha = set->alpha[i] * (1.0 + (set->alpha_near_gain[i] - 1.0) / (1.0 + r * r));
+    const double alpha = set->alpha[i] * (1.0 + (set->alpha_near_gain[i] - 1.0) / (1.0 + r * r));
     /* alpha T0 = 1 already reaches the surface in one sample */
     return alpha * set->t0 < 1.0 ? alpha : 1.0 / set->t0;
 }
@@ -291,12 +288,11 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
                          double u_raw[2], nasmc_output *out)
 {
     const nasmc_settings *s = &c->settings;
-    const int no_delay = nasmc_firmware_no_delay(c);
     int i;
     for (i = 0; i < 2; ++i) {
         const double sv = ctx->s[i];
         const double sw = switching(sv, s->boundary_layer[i]);
-        const double alpha = reaching_rate(s, no_delay, i, sv);
+        const double alpha = reaching_rate(s, i, sv);
         double u_delta = 0.0, v;
         if (s->robust_enabled)
             u_delta = -robust_delta(sv, alpha, s->t0, s->robust_alpha0, s->robust_gain,
