@@ -164,12 +164,13 @@ TEST(ControllerStep, OracleFollowsTheReachingLawExactly) {
   EXPECT_GT(near, 100);  // most samples near S = 0: the faster rate is tested
 }
 
-TEST(ControllerStep, TheFasterRateNearTheSurfaceActsAtEveryDelay) {
+TEST(ControllerStep, TheFasterRateNearTheSurfaceActsAtEveryDelayWithinItsMargin) {
   // After 10 s, one more step from a copy of the controller with
-  // alpha_near_gain 1: the commands differ by (g - 1) alpha T0 S /
-  // (1 + (S/w)^2) / g_hat on the linear channel, with no delay and with
-  // delay_steps fixed at 1 alike (the rate acts on the prediction across
-  // the delay).
+  // alpha_near_gain 1: the commands differ by (alpha_eff - alpha) T0 S /
+  // g_hat on the linear channel, alpha_eff = alpha (1 + (g - 1) /
+  // (1 + (S/w)^2)) at most 0.5 * 2 sin(pi / (2 (2d + 1))) / T0 for the
+  // delay d in effect (fixed here): 10/s at d = 0 (1/T0), 5/s at d = 1,
+  // 2.2/s at d = 3, never below alpha.
   auto one_step_apart = [](int delay_steps, double* s_lin) {
     nasmc_settings s = default_settings(NASMC_ORACLE);
     s.robust_enabled = 0;  // Delta of (46) depends on alpha too
@@ -191,15 +192,18 @@ TEST(ControllerStep, TheFasterRateNearTheSurfaceActsAtEveryDelay) {
     EXPECT_EQ(out_faster.s[0], out_plain.s[0]);
     *s_lin = out_plain.s[0];
     const double r = out_plain.s[0] / s.alpha_near_width[0];
-    const double want =
-        -(3.0 - 1.0) * s.alpha[0] * kT0 * out_plain.s[0] / (1.0 + r * r) / out_plain.g_hat[0];
+    const double most = 0.5 * 2.0 * std::sin(M_PI / (2.0 * (2 * delay_steps + 1))) / kT0;
+    const double near = s.alpha[0] * (1.0 + (3.0 - 1.0) / (1.0 + r * r));
+    const double alpha = std::max(s.alpha[0], std::min({near, most, 1.0 / kT0}));
+    const double want = -(alpha - s.alpha[0]) * kT0 * out_plain.s[0] / out_plain.g_hat[0];
     return std::make_pair(out_faster.u[0] - out_plain.u[0], want);
   };
-  for (int delay : {0, 1}) {
+  for (int delay : {0, 1, 3}) {
     double s_lin = 0.0;
     const auto d = one_step_apart(delay, &s_lin);
     ASSERT_GT(std::fabs(s_lin), 1e-4) << delay;
-    EXPECT_NEAR(d.first, d.second, 1e-12) << delay;
+    EXPECT_NEAR(d.first, d.second, 1e-4 * std::fabs(d.second)) << delay;
+    if (delay == 1) EXPECT_NE(d.first, 0.0);  // the faster rate acts through a delay
   }
 }
 

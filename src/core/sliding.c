@@ -243,14 +243,21 @@ static void features(const nasmc_controller *c, const nasmc_step_context *ctx,
 
 /* alpha_i of (11) in effect: near the surface the loop takes a faster
  * reaching rate (a load step is then met within a few samples), while a
- * corner's large S keeps alpha. With a command delay the rate acts on the
- * prediction across it, whose error the integral's correction carries. */
-static double reaching_rate(const nasmc_settings *set, int i, double s)
+ * corner's large S keeps alpha. A loop with d samples of delay stands a
+ * gain per sample of at most 2 sin(pi / (2 (2d + 1))) where the prediction
+ * across the delay is wrong (just after a load step): the faster rate
+ * stays within half of that (a gain margin of 2), and never below alpha. */
+#define NEAR_MARGIN 0.5
+static double reaching_rate(const nasmc_settings *set, int delay, int i, double s)
 {
+    static const double kDelayGain[NASMC_MAX_DELAY_STEPS + 1] = {2.0, 1.0, 0.618033989, 0.445041868,
+                                                                 0.347296355};
     const double r = s / set->alpha_near_width[i];
     const double alpha = set->alpha[i] * (1.0 + (set->alpha_near_gain[i] - 1.0) / (1.0 + r * r));
-    /* alpha T0 = 1 already reaches the surface in one sample */
-    return alpha * set->t0 < 1.0 ? alpha : 1.0 / set->t0;
+    double most = NEAR_MARGIN * kDelayGain[delay] / set->t0;
+    if (most > 1.0 / set->t0) most = 1.0 / set->t0; /* alpha T0 = 1 reaches S = 0 in one sample */
+    if (most < set->alpha[i]) most = set->alpha[i];
+    return alpha < most ? alpha : most;
 }
 
 /* The g that (16) divides by: g_hat near the surface, at least
@@ -292,7 +299,7 @@ static void reaching_law(const nasmc_controller *c, const nasmc_step_context *ct
     for (i = 0; i < 2; ++i) {
         const double sv = ctx->s[i];
         const double sw = switching(sv, s->boundary_layer[i]);
-        const double alpha = reaching_rate(s, i, sv);
+        const double alpha = reaching_rate(s, c->state.fw.delay, i, sv);
         double u_delta = 0.0, v;
         if (s->robust_enabled)
             u_delta = -robust_delta(sv, alpha, s->t0, s->robust_alpha0, s->robust_gain,
