@@ -55,9 +55,10 @@ sliding:                   # surface (6)-(7) and reaching law (11)
                            # kappa sqrt(1 + 2 alpha T0)) S(k) = 0.68 S(k) here: slow enough for a
                            # delay of 3 samples and firmware ramps (chosen on the sweep's seed 1)
   alpha_near_gain: 2.5     # [-], >= 1: alpha near S = 0 is up to this many times alpha (alpha T0 at
-                           # most 1), at every delay: a load step is met within a few samples, while
-                           # a corner's large S keeps alpha. 1 = alpha everywhere (chosen on the
-                           # sweep's seeds; README, "Faster near the surface")
+                           # most 1; with a delay of d, at most half of 2 sin(pi/(2(2d+1))) per
+                           # sample): a load step is met within a few samples, while a corner's
+                           # large S keeps alpha. 1 = alpha everywhere (chosen on the sweep's
+                           # seeds; README, "Faster near the surface")
   alpha_near_width: [0.03, 0.03] # [m/s, rad/s]: |S| at which half of that extra rate is left
   far_g_floor: [0.3, 0.3]  # [-], >= 0: far from S = 0 the command divides the speed change it asks for
                            # by g_hat raised towards this (a robot closing less than 30 % of its gap
