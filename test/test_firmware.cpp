@@ -76,6 +76,22 @@ struct ClosedLoop {
       nasmc_plant_step(&plant, out.u);
     }
   }
+
+  // RMS of the control point's distance to the reference over steps
+  // from..n-1 of n more [m].
+  double rms_error(long n, long from) {
+    double sq = 0;
+    long count = 0;
+    steps(n, [&](long k, const nasmc_output&) {
+      if (k < from) return;
+      double r[2];
+      nasmc_trajectory_eval(&traj, k * kT0, r);
+      const double e = std::hypot(r[0] - plant.point[0], r[1] - plant.point[1]);
+      sq += e * e;
+      ++count;
+    });
+    return std::sqrt(sq / count);
+  }
 };
 
 // ------------------------------------------------------- limit detector
@@ -380,17 +396,7 @@ TEST(Predictor, DelayCostsLittleWhenPredicted) {
       s.type = type;
       s.delay_steps = delay;
       ClosedLoop run(s, robot(NASMC_ROBOT_P3DX_WITH_LASER, 1.0, 5.0, delay), pentagon(0.2));
-      double sq = 0;
-      long n = 0;
-      run.steps(1500, [&](long k, const nasmc_output&) {
-        if (k < 500) return;
-        double r[2];
-        nasmc_trajectory_eval(&run.traj, k * kT0, r);
-        const double e = std::hypot(r[0] - run.plant.point[0], r[1] - run.plant.point[1]);
-        sq += e * e;
-        ++n;
-      });
-      rms[delay == 0 ? 0 : 1] = std::sqrt(sq / n);
+      rms[delay == 0 ? 0 : 1] = run.rms_error(1500, 500);
     }
     EXPECT_LT(rms[1], 2.0 * rms[0] + 0.002)
         << nasmc_controller_type_name(type) << " " << rms[0] << " " << rms[1];
@@ -422,17 +428,7 @@ TEST(Predictor, ASpeedBiasThroughTheDelayLeavesNoOffset) {
     t.center[1] = 1.5;
     t.speed = 0.4;
     ClosedLoop run(s, p, t);
-    double sq = 0;
-    long n = 0;
-    run.steps(1000, [&](long k, const nasmc_output&) {
-      if (k < 500) return;
-      double r[2];
-      nasmc_trajectory_eval(&run.traj, k * kT0, r);
-      const double e = std::hypot(r[0] - run.plant.point[0], r[1] - run.plant.point[1]);
-      sq += e * e;
-      ++n;
-    });
-    const double rms = std::sqrt(sq / n);
+    const double rms = run.rms_error(1000, 500);
     std::printf("[ measured ] %s: RMS %.1f mm after 50 s\n", nasmc_controller_type_name(type),
                 1e3 * rms);
     EXPECT_LT(rms, 0.01) << nasmc_controller_type_name(type);
