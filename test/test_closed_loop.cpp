@@ -131,11 +131,11 @@ TEST(ClosedLoop, FirmwareScenariosHoldThePath) {
     EXPECT_EQ(m.nonfinite_outputs, 0) << sc.name;
     EXPECT_EQ(m.limit_violations, 0) << sc.name;
     EXPECT_GE(m.share_within_20mm_after_settle, 0.4) << sc.name;
-    // circle_slow_untold has no noise: pid holds it to 1e-14 m, the oracle
-    // to 0.05 mm and the NA-SMC to 0.08 mm, where a ratio says nothing;
-    // below 0.1 mm the oracle and the peers count as 0.1 mm
     const double oracle = run(sc, NASMC_ORACLE).rms_position_error_after_settle_m;
-    EXPECT_LT(m.rms_position_error_after_settle_m, 1.6 * std::max(oracle, 1e-4)) << sc.name;
+    EXPECT_LT(m.rms_position_error_after_settle_m, 1.6 * oracle) << sc.name;
+    // circle_slow_untold has no noise: pid holds it to 1e-14 m and the
+    // NA-SMC to 0.03 mm, where a ratio says nothing; below 0.1 mm the best
+    // peer counts as 0.1 mm
     double best_peer = 1e9;
     for (auto type : {NASMC_SMC, NASMC_PID, NASMC_ADAPTIVE})
       best_peer = std::min(best_peer, run(sc, type).rms_position_error_after_settle_m);

@@ -254,8 +254,8 @@ static double reaching_rate(const nasmc_settings *set, int delay, int i, double 
                                                                  0.347296355};
     const double r = s / set->alpha_near_width[i];
     const double alpha = set->alpha[i] * (1.0 + (set->alpha_near_gain[i] - 1.0) / (1.0 + r * r));
+    /* at d = 0 this is 1/T0: alpha T0 = 1 already reaches S = 0 in one sample */
     double most = NEAR_MARGIN * kDelayGain[delay] / set->t0;
-    if (most > 1.0 / set->t0) most = 1.0 / set->t0; /* alpha T0 = 1 reaches S = 0 in one sample */
     if (most < set->alpha[i]) most = set->alpha[i];
     return alpha < most ? alpha : most;
 }
