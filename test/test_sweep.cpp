@@ -411,4 +411,33 @@ TEST(SweepFirmware, AnUntoldLimitIsFoundAtTheEndsOfRamps) {
               0.2 * c.scenario.plant.max_accel[0]);
 }
 
+// Not told, a loaded robot too sluggish for either shape of a ramp to show
+// in its speeds: seed 1 case 152, a 1.14 m pentagon at 0.385 m/s on a
+// Pioneer 3DX without laser at 2.18 times its inertia, firmware at
+// 0.647 m/s^2. Over the model's ramps a candidate near 0.65 explains the speeds
+// clearly better than 1.0, and the limit in effect goes there.
+// While it stayed at 1.0 the linear command swung between +-0.75 m/s at
+// every corner and the RMS was 92 mm, against 27 mm told.
+TEST(SweepFirmware, AnUntoldLimitIsFoundOnALoadedRobotFromItsRamps) {
+  const nasmc::SweepCase c = nasmc::draw_sweep_case(1, 152);
+  const nasmc::SweepRun not_told =
+      nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kNotTold), NASMC_NASMC);
+  const nasmc::SweepRun told =
+      nasmc::run_sweep(nasmc::sweep_scenario(c, SweepMode::kTold), NASMC_NASMC);
+  std::printf(
+      "[ measured ] seed 1 case 152: linear limit in effect %.3f m/s^2 (firmware %.3f); "
+      "rms %.1f mm not told, %.1f mm told\n",
+      not_told.final_accel_limit[0], c.scenario.plant.max_accel[0],
+      1e3 * not_told.metrics.rms_position_error_after_settle_m,
+      1e3 * told.metrics.rms_position_error_after_settle_m);
+  SCOPED_TRACE(c.summary);
+  // the candidates are 0.3^(1/5) = 0.786 apart: 0.617 is the nearest, and
+  // one more step down (0.485, measured) still follows the firmware
+  const double step = std::pow(0.3, 1.0 / (NASMC_LIMIT_CANDIDATES - 1));
+  EXPECT_LT(not_told.final_accel_limit[0], c.scenario.plant.max_accel[0]);
+  EXPECT_GE(not_told.final_accel_limit[0], step * step * c.scenario.plant.max_accel[0]);
+  EXPECT_LT(not_told.metrics.rms_position_error_after_settle_m,
+            1.3 * told.metrics.rms_position_error_after_settle_m);
+}
+
 }  // namespace

@@ -285,6 +285,10 @@ typedef struct {
     double limit_cov[NASMC_LIMIT_CANDIDATES][2][3][3];
     double limit_residual[NASMC_LIMIT_CANDIDATES][2];
     int raise_run[2]; /* samples a higher candidate explained them clearly better */
+    int lower_run[2]; /* samples a lower candidate explained them clearly better */
+    double ramp_residual[NASMC_LIMIT_CANDIDATES][2]; /* the same, over ramps of v only */
+    double ramp_weight[2];                           /* forgotten count of those samples */
+    int weighed; /* samples weighed since the reset, up to LOWER_WARMUP */
 } nasmc_firmware_state;
 
 /* Learning state and memory between steps. Everything reset() clears. */
