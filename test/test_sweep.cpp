@@ -237,16 +237,45 @@ TEST(ReachBound, ReachOffTheStraightMatchesTheFormulas) {
   EXPECT_NEAR(nasmc::reach_off_straight(sc.plant, theta, 0.3, 10), 0.2343692557, 1e-9);
 }
 
+// Along a jump's direction the reach is never more than in any direction,
+// and at a stop (beta = pi) the turn's a w moves the point across the
+// heading, not back along it: after 5 samples on the cautious firmware
+// the point is 20 % or more closer to the straight along it (measured
+// 32.30 mm, against 44.96 mm in any direction).
+TEST(ReachBound, AlongTheJumpTheReachIsSmaller) {
+  const nasmc::Scenario sc = cautious_pentagon(0);
+  const nasmc_theta& theta = sc.plant.theta;
+  for (double beta : {M_PI, M_PI / 2 + 0.2 * M_PI, M_PI / 2})
+    for (long n = 1; n <= 30; ++n)
+      EXPECT_LE(nasmc::reach_off_straight(sc.plant, theta, 0.3, n, beta),
+                nasmc::reach_off_straight(sc.plant, theta, 0.3, n) + 1e-15)
+          << beta << " " << n;
+  const double any = nasmc::reach_off_straight(sc.plant, theta, 0.3, 5);
+  const double stop = nasmc::reach_off_straight(sc.plant, theta, 0.3, 5, M_PI);
+  std::printf("[ measured ] after 5 samples: %.2f mm in any direction, %.2f mm back along it\n",
+              1e3 * any, 1e3 * stop);
+  EXPECT_LT(stop, 0.8 * any);
+  EXPECT_EQ(nasmc::reach_off_straight(sc.plant, theta, 0.3, 5, -1.0), any);
+}
+
 // The bound's premise on the real plant: from a steady run along a
 // straight, no command sequence the firmware lets through moves the
 // control point off that straight faster than P_n, and braking while
-// turning at full rate comes within 10 % of it. Random and bang-bang
+// turning at full rate comes within 10 % of it; nor along a jump's
+// direction faster than P_n at its beta, where some of these commands
+// come within 30 % of it after 1 s (24-6 % measured). Random and bang-bang
 // commands, every robot, both firmware extremes.
 TEST(ReachBound, NoCommandWithinTheFirmwareLimitsLeavesTheStraightFaster) {
   constexpr double kSpeed = 0.3;  // [m/s]
   // the usual flash limits and ARIA's absolute maxima [m/s^2, rad/s^2]
   const std::array<std::array<double, 2>, 2> kFirmwareExtremes = {{{0.3, 1.745}, {1.0, 5.0}}};
   constexpr int kSamples = 25;
+  // a pentagon's and a square's corner, a stop, a right angle, a 150 deg turn
+  constexpr int kBetas = 5;
+  const double kBeta[kBetas] = {M_PI / 2 + 0.2 * M_PI, M_PI / 2 + 0.25 * M_PI, M_PI, M_PI / 2,
+                                M_PI / 2 + 75 * M_PI / 180};
+  double worst_along[kBetas], closest_along[kBetas];
+  for (int b = 0; b < kBetas; ++b) worst_along[b] = 1e9, closest_along[b] = 0;
   std::uint64_t rng = 12345;
   for (int robot = 0; robot < NASMC_ROBOT_COUNT; ++robot) {
     for (const auto& accel : kFirmwareExtremes) {
@@ -278,6 +307,19 @@ TEST(ReachBound, NoCommandWithinTheFirmwareLimitsLeavesTheStraightFaster) {
           worst_margin = std::min(worst_margin, reach - off);
           // and it is nearly reached: braking while turning at full rate
           if (trial == 0 && k == 6) EXPECT_GT(off, 0.9 * reach);
+          // along a jump's direction at beta from the heading, either side
+          const double dx = p.point[0] - (start[0] + kSpeed * k * 0.1 * std::cos(heading));
+          const double dy = p.point[1] - (start[1] + kSpeed * k * 0.1 * std::sin(heading));
+          for (int b = 0; b < kBetas; ++b) {
+            const double along =
+                k >= 1 ? nasmc::reach_off_straight(ps, ps.theta, kSpeed, k - 1, kBeta[b]) : 0.0;
+            for (double side : {-1.0, 1.0}) {
+              const double dir = heading + side * kBeta[b];
+              const double moved = dx * std::cos(dir) + dy * std::sin(dir);
+              worst_along[b] = std::min(worst_along[b], along - moved);
+              if (k == 10) closest_along[b] = std::max(closest_along[b], moved / along);
+            }
+          }
           for (int i = 0; i < 2; ++i) {
             const double step = ps.max_accel[i] * 0.1;
             command[i] += bang ? sign[i] * step : step * (2 * nasmc_rng_uniform(&rng) - 1);
@@ -288,6 +330,13 @@ TEST(ReachBound, NoCommandWithinTheFirmwareLimitsLeavesTheStraightFaster) {
             << nasmc_robot_name(static_cast<nasmc_robot_id>(robot)) << " trial " << trial;
       }
     }
+  }
+  for (int b = 0; b < kBetas; ++b) {
+    std::printf(
+        "[ measured ] beta %.3f rad: least margin %.3g m, closest at 1 s %.2f of the bound\n",
+        kBeta[b], worst_along[b], closest_along[b]);
+    EXPECT_GE(worst_along[b], -1e-12) << "beta " << kBeta[b];
+    EXPECT_GT(closest_along[b], 0.7) << "beta " << kBeta[b];  // and it is tight
   }
 }
 

@@ -134,6 +134,12 @@ SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& settings);
 // samples the point is at most P_n = T0 sum_{m<n} W_m off the straight,
 // so along the jump's direction the error at a sample s after the corner is
 //   e(s) >= Delta s - P_n.
+// Along that direction, at beta from the heading (pi/2 + beta_turn/2 at a
+// corner, pi at a stop), v moves r along the heading and w across it: with
+// H_m the bound of |psi_m - psi_0|, W_m takes the smaller of the norm above
+// and c_v y_v,m + c_w a y_w,m + V H_m, c_v and c_w the most |cos| and |sin|
+// of beta - h for |h| <= H_m. A start from rest has no heading to measure
+// beta from and keeps the norm.
 // A controller that sees the path two samples ahead (every controller
 // here: nasmc_input.ref) sees the corner at the first step k with
 // (k + 2) T0 > corner time; through a delay of d samples its u(k) changes
@@ -165,9 +171,10 @@ struct ReachBound {
 
 // P_n above: how far the control point of a robot with this theta, which
 // ran steadily along a straight at path_speed, can be off that straight
-// `samples` samples after its speeds may first change [m].
+// `samples` samples after its speeds may first change [m]; along the
+// direction at beta [rad] from its heading, or in any direction if beta < 0.
 double reach_off_straight(const nasmc_plant_settings& plant, const nasmc_theta& theta,
-                          double path_speed, long samples);
+                          double path_speed, long samples, double beta = -1.0);
 // A above for a plant (its base theta).
 double control_point_accel_envelope(const nasmc_plant_settings& plant);
 // Jumps of the reference velocity after settle, and the bounds above.

@@ -319,11 +319,22 @@ nasmc_theta theta_at(const nasmc_plant_settings& p, double time) {
   return theta;
 }
 
-// P_n of sweep.hpp, grown one sample at a time.
+// The most |cos x| and |sin x| reach for x within h of beta.
+double most_cos(double beta, double h) {
+  if (h >= kPi / 2) return 1.0;
+  const double lo = beta - h, hi = beta + h;
+  // |cos| peaks at multiples of pi
+  if (std::floor(hi / kPi) > std::floor(lo / kPi) || std::fmod(lo, kPi) == 0) return 1.0;
+  return std::max(std::fabs(std::cos(lo)), std::fabs(std::cos(hi)));
+}
+double most_sin(double beta, double h) { return most_cos(beta - kPi / 2, h); }
+
+// P_n of sweep.hpp, grown one sample at a time; along the direction at
+// beta from the straight's heading, or any direction if beta < 0.
 class Reach {
  public:
-  Reach(const nasmc_plant_settings& p, const nasmc_theta& theta, double path_speed)
-      : t0_(p.t0), a_(p.a), path_speed_(path_speed), v_max_(p.max_speed[0]) {
+  Reach(const nasmc_plant_settings& p, const nasmc_theta& theta, double path_speed, double beta)
+      : t0_(p.t0), a_(p.a), path_speed_(path_speed), v_max_(p.max_speed[0]), beta_(beta) {
     const double* th = theta.theta;
     gain_[0] = p.t0 / th[0];
     gain_[1] = p.t0 / th[1];
@@ -344,7 +355,13 @@ class Reach {
       speed_[1] = std::min(cap_[1], pole_[1] * speed_[1] + gain_[1] * (m + 1) * step_[1]);
       speed_[0] = std::min(cap_[0], pole_[0] * speed_[0] + gain_[0] * (m + 1) * step_[0] +
                                         cross_ * w_before * w_before);
-      const double w = heading_ * path_speed_ + std::hypot(speed_[0], a_ * speed_[1]);
+      double off = std::hypot(speed_[0], a_ * speed_[1]);
+      // v moves r along the heading, w across it: along the jump only
+      // their shares, for any heading turned so far
+      if (beta_ >= 0)
+        off = std::min(off, most_cos(beta_, heading_) * speed_[0] +
+                                most_sin(beta_, heading_) * a_ * speed_[1]);
+      const double w = heading_ * path_speed_ + off;
       heading_ += t0_ * speed_[1];  // turned before sample m + 1
       position_.push_back(position_.back() + t0_ * w);
     }
@@ -352,7 +369,7 @@ class Reach {
   }
 
  private:
-  double t0_, a_, path_speed_, v_max_;
+  double t0_, a_, path_speed_, v_max_, beta_;
   double gain_[2], pole_[2], step_[2], cap_[2], cross_;
   double speed_[2] = {0, 0};  // bounds of |v - V|, |w| over the sample
   double heading_ = 0;        // bound of |psi - psi_before|
@@ -362,8 +379,8 @@ class Reach {
 }  // namespace
 
 double reach_off_straight(const nasmc_plant_settings& plant, const nasmc_theta& theta,
-                          double path_speed, long samples) {
-  return Reach(plant, theta, path_speed)(samples);
+                          double path_speed, long samples, double beta) {
+  return Reach(plant, theta, path_speed, beta)(samples);
 }
 
 double control_point_accel_envelope(const nasmc_plant_settings& p) {
@@ -383,6 +400,7 @@ struct Jump {
   double size;          // |v_out - v_in| [m/s]
   double turn;          // angle between v_in and v_out [rad]; 0 if either is zero
   double speed_before;  // |v_in| [m/s]
+  double beta;          // angle between v_in and v_out - v_in [rad]; -1 if v_in is zero
 };
 
 double angle_between(double ax, double ay, double bx, double by) {
@@ -397,7 +415,8 @@ std::vector<Jump> velocity_jumps(const Scenario& sc) {
     const int n = t.type == NASMC_TRAJ_PENTAGON ? 5 : 4;
     const double turn = 2 * kPi / n, side_time = t.size / t.speed;
     for (int j = 1; j * side_time < sc.duration; ++j)
-      jumps.push_back({j * side_time, side_time, 2 * t.speed * std::sin(turn / 2), turn, t.speed});
+      jumps.push_back({j * side_time, side_time, 2 * t.speed * std::sin(turn / 2), turn, t.speed,
+                       kPi / 2 + turn / 2});
   } else if (t.type == NASMC_TRAJ_WAYPOINTS) {
     const int n = t.waypoint_count;
     // velocity of leg i (from point i to i + 1); zero before and after
@@ -414,9 +433,12 @@ std::vector<Jump> velocity_jumps(const Scenario& sc) {
       leg(i, out);
       const double gap = i + 1 < n ? t.waypoint_time[i + 1] - t.waypoint_time[i] : 1e9;
       const double size = std::hypot(out[0] - in[0], out[1] - in[1]);
+      const double speed_in = std::hypot(in[0], in[1]);
+      const double beta =
+          speed_in > 0 ? angle_between(in[0], in[1], out[0] - in[0], out[1] - in[1]) : -1.0;
       if (size > 0)
         jumps.push_back({t.waypoint_time[i], gap, size, angle_between(in[0], in[1], out[0], out[1]),
-                         std::hypot(in[0], in[1])});
+                         speed_in, beta});
     }
   }
   return jumps;
@@ -437,7 +459,7 @@ ReachBound reach_bound(const Scenario& sc) {
     if (j.time < settle) continue;
     ++b.jumps;
     const nasmc_theta theta = theta_at(sc.plant, j.time);
-    Reach reach(sc.plant, theta, j.speed_before);
+    Reach reach(sc.plant, theta, j.speed_before, j.beta);
     // r_ref(k + h) first shows the corner at the first step k with
     // (k + h) T0 > time (a sample on the corner is still on the straight);
     // u(k) leaves the delay line at k + d and changes the speed of sample
