@@ -340,6 +340,24 @@ TEST(ReachBound, NoCommandWithinTheFirmwareLimitsLeavesTheStraightFaster) {
   }
 }
 
+// Without delay the speeds may change before the corner (the path is seen
+// 0.6 s ahead), and a point that leaves the straight early is off the
+// reference already: with G the largest Delta s - P_n + P_b after the
+// corner, the peak is max(G / 2, G - P_b), above the pointwise bound's.
+TEST(ReachBound, LeavingTheStraightEarlyIsAnErrorToo) {
+  const nasmc::ReachBound b = nasmc::reach_bound(cautious_pentagon(0));
+  ASSERT_LT(b.lag, 0.0);
+  ASSERT_GT(b.worst_early_reach, 0.0);
+  double highest = -1e300;
+  for (const auto& row : b.worst_trace) highest = std::max(highest, row[3]);
+  const double g = highest + b.worst_early_reach;
+  std::printf("[ measured ] delay 0: P_b %.1f mm, G %.1f mm, peak %.1f mm (pointwise %.1f mm)\n",
+              1e3 * b.worst_early_reach, 1e3 * g, 1e3 * b.peak_causal,
+              1e3 * std::max(0.0, highest));
+  EXPECT_NEAR(b.peak_causal, std::max(0.5 * g, g - b.worst_early_reach), 1e-12);
+  EXPECT_GT(b.peak_causal, std::max(0.0, highest));
+}
+
 TEST(ReachBound, MoreDelayNeverLowersTheBound) {
   double previous = 0;
   for (int delay = 0; delay <= 3; ++delay) {
@@ -388,6 +406,10 @@ TEST(SweepNasmc, FewCasesOfEveryClassFiniteWithinLimitsAndBounded) {
           << "first at step " << r.first_violation_step << ", status " << r.first_violation_status
           << ", largest excess " << r.worst_violation;
       EXPECT_LT(r.metrics.rms_position_error_after_settle_m, limit);
+      // the corner bound is a floor of what any controller does
+      const nasmc::ReachBound b = nasmc::reach_bound(nasmc::sweep_scenario(c, mode));
+      EXPECT_GE(r.metrics.max_position_error_after_settle_m, b.peak_causal);
+      EXPECT_GE(r.metrics.rms_position_error_after_settle_m, b.rms_causal);
     }
   }
   for (int k = 0; k < kClasses; ++k) EXPECT_EQ(per_class[k], kCasesPerClass) << k;

@@ -145,10 +145,15 @@ SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& settings);
 // (k + 2) T0 > corner time; through a delay of d samples its u(k) changes
 // the speed of sample k + d + 1 on, about L = (d - 1) T0 after the corner
 // (before it without delay). Summed over the corners after settle and
-// sampled like the metrics, that pointwise bound gives the largest error
-// (peak_causal), a lower bound on the RMS and an upper bound on the time
-// within 20 mm. Knowing every corner in advance, any controller still
-// peaks at Delta^2 / (8 A) or more (peak_any, turning half before the
+// sampled like the metrics, that pointwise bound gives a lower bound on the
+// RMS and an upper bound on the time within 20 mm. Where the speeds may
+// change before the corner, a point that left the straight early is off
+// the reference there: D along the jump at the last sample before the
+// corner (D <= P there, P_b) is an error of D, and after the corner
+// e(s) >= Delta s - D - (P_n - P_b), so the largest error (peak_causal)
+// is at least max(D, G - D) >= max(G / 2, G - P_b) with G the largest
+// Delta s - P_n + P_b; without an early change, the pointwise bound's peak. Knowing every corner in
+// advance, any controller still peaks at Delta^2 / (8 A) or more (peak_any, turning half before the
 // corner and half after), A = sqrt((A_v/theta4)^2 + (a A_w/theta6)^2)
 // + w_max sqrt(v_max^2 + (a w_max)^2) the most the point can accelerate
 // (its second term turns r' at up to w_max). theta is the one in effect at
@@ -167,6 +172,9 @@ struct ReachBound {
   // corner s [s], Delta s, P_n, the bound Delta s - P_n [m].
   std::vector<std::array<double, 4>> worst_trace;
   double worst_reaction = 0;  // when its speeds may first change, after the corner [s]
+  // How far along the jump its point may be off the straight at the last
+  // sample before the corner (P_n there; 0 if its speeds change after) [m].
+  double worst_early_reach = 0;
 };
 
 // P_n above: how far the control point of a robot with this theta, which

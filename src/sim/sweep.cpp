@@ -466,7 +466,12 @@ ReachBound reach_bound(const Scenario& sc) {
     // k + d + 1 on
     const long seen = static_cast<long>(std::floor(j.time / t0 + 1e-6)) + 1 - kSweepSamplesAhead;
     const long react = seen + sc.plant.delay_steps + 1;
-    double previous = -1e300, peak = 0;
+    // the last sample on the straight, and how many samples before it the
+    // speeds may change: a robot that leaves the straight early is off
+    // the reference already there
+    const long before = static_cast<long>(std::floor(j.time / t0 + 1e-6));
+    const double early_reach = before > react ? reach(before - react) : 0.0;
+    double previous = -1e300, peak = 0, highest = -1e300;
     std::vector<std::array<double, 4>> trace;
     for (long k = static_cast<long>(std::ceil(j.time / t0 - 1e-6)); k < steps; ++k) {
       const double s = k * t0 - j.time;
@@ -476,15 +481,24 @@ ReachBound reach_bound(const Scenario& sc) {
       if (s >= j.gap || (e < 0 && e < previous)) break;
       bound[k] = std::max(bound[k], e);
       peak = std::max(peak, e);
+      highest = std::max(highest, e);
       trace.push_back({s, j.size * s, off, e});
       previous = e;
     }
+    // Off the straight by D along the jump at the last sample before the
+    // corner (an error of D there), the point gains at most
+    // P(k - react) - early_reach after it: e(k) >= Delta s - D -
+    // (P(k - react) - early_reach). The peak is at least max(D, G - D),
+    // G = highest + early_reach, for the best D in [0, early_reach].
+    if (early_reach > 0 && highest > -1e300)
+      peak = std::max(peak, std::max(0.5 * (highest + early_reach), highest));
     if (peak > b.peak_causal) {
       b.peak_causal = peak;
       b.worst_jump = j.size;
       b.worst_turn = j.turn;
       b.worst_trace = trace;
       b.worst_reaction = react * t0 - j.time;
+      b.worst_early_reach = early_reach;
     }
     nasmc_plant_settings now = sc.plant;
     now.theta = theta;

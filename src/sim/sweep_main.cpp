@@ -109,7 +109,8 @@ std::string case_header_json(const nasmc::SweepCase& c, const nasmc::ReachBound&
      << ", \"peak_any_m\": " << num(b.peak_any) << ", \"peak_causal_m\": " << num(b.peak_causal)
      << ", \"rms_causal_m\": " << num(b.rms_causal)
      << ", \"share_within_max\": " << num(b.share_within_max)
-     << ", \"worst_reaction_s\": " << num(b.worst_reaction) << ", \"worst_trace\": [";
+     << ", \"worst_reaction_s\": " << num(b.worst_reaction)
+     << ", \"worst_early_reach_m\": " << num(b.worst_early_reach) << ", \"worst_trace\": [";
   for (std::size_t i = 0; i < b.worst_trace.size(); ++i)
     os << (i ? ", " : "") << list(b.worst_trace[i].data(), 4);
   os << "]}";
