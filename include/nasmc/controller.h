@@ -288,7 +288,7 @@ typedef struct {
     int lower_run[2]; /* samples a lower candidate explained them clearly better */
     double ramp_residual[NASMC_LIMIT_CANDIDATES][2]; /* the same, over ramps of v only */
     double ramp_weight[2];                           /* forgotten count of those samples */
-    int weighed; /* samples weighed since the reset, up to LOWER_WARMUP */
+    int weighed; /* samples weighed since the reset, counted up to a warm-up */
 } nasmc_firmware_state;
 
 /* Learning state and memory between steps. Everything reset() clears. */
