@@ -140,11 +140,11 @@ SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& settings);
 // and c_v y_v,m + c_w a y_w,m + V H_m, c_v and c_w the most |cos| and |sin|
 // of beta - h for |h| <= H_m. A start from rest has no heading to measure
 // beta from and keeps the norm.
-// A controller that sees the path two samples ahead (every controller
-// here: nasmc_input.ref) sees the corner at the first step k with
-// (k + 2) T0 > corner time; through a delay of d samples its u(k) changes
-// the speed of sample k + d + 1 on, about L = (d - 1) T0 after the corner
-// (before it without delay). Summed over the corners after settle and
+// A controller that sees the path h = kSweepSamplesAhead samples ahead
+// (every controller here: nasmc_input.ref, h = 6) sees the corner at the
+// first step k with (k + h) T0 > corner time; through a delay of d samples
+// its u(k) changes the speed of sample k + d + 1 on, about
+// L = (d + 1 - h) T0 after the corner (before it for d < h - 1). Summed over the corners after settle and
 // sampled like the metrics, that pointwise bound gives a lower bound on the
 // RMS and an upper bound on the time within 20 mm. Where the speeds may
 // change before the corner, a point that left the straight early is off
