@@ -144,17 +144,19 @@ SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& settings);
 // (every controller here: nasmc_input.ref, h = 6) sees the corner at the
 // first step k with (k + h) T0 > corner time; through a delay of d samples
 // its u(k) changes the speed of sample k + d + 1 on, about
-// L = (d + 1 - h) T0 after the corner (before it for d < h - 1). Summed over the corners after settle and
-// sampled like the metrics, that pointwise bound gives a lower bound on the
-// RMS and an upper bound on the time within 20 mm. Where the speeds may
-// change before the corner, a point that left the straight early is off
-// the reference there: D along the jump at the last sample before the
-// corner (D <= P there, P_b) is an error of D, and after the corner
+// L = (d + 1 - h) T0 after the corner (before it for d < h - 1).
+// Summed over the corners after settle and sampled like the metrics,
+// that pointwise bound gives a lower bound on the RMS and an upper bound
+// on the time within 20 mm. Where the speeds may change before the
+// corner, a point that left the straight early is off the reference
+// there: D along the jump at the last sample before the corner (D <= P
+// there, P_b) is an error of D, and after the corner
 // e(s) >= Delta s - D - (P_n - P_b), so the largest error (peak_causal)
 // is at least max(D, G - D) >= max(G / 2, G - P_b) with G the largest
-// Delta s - P_n + P_b; without an early change, the pointwise bound's peak. Knowing every corner in
-// advance, any controller still peaks at Delta^2 / (8 A) or more (peak_any, turning half before the
-// corner and half after), A = sqrt((A_v/theta4)^2 + (a A_w/theta6)^2)
+// Delta s - P_n + P_b; without an early change, the pointwise bound's
+// peak. Knowing every corner in advance, any controller still peaks at
+// Delta^2 / (8 A) or more (peak_any, turning half before the corner and
+// half after), A = sqrt((A_v/theta4)^2 + (a A_w/theta6)^2)
 // + w_max sqrt(v_max^2 + (a w_max)^2) the most the point can accelerate
 // (its second term turns r' at up to w_max). theta is the one in effect at
 // the corner. Smooth paths (circle, lemniscate) have no jump: bound 0.
