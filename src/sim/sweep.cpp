@@ -464,14 +464,14 @@ ReachBound reach_bound(const Scenario& sc) {
     // (k + h) T0 > time (a sample on the corner is still on the straight);
     // u(k) leaves the delay line at k + d and changes the speed of sample
     // k + d + 1 on
-    const long seen = static_cast<long>(std::floor(j.time / t0 + 1e-6)) + 1 - kSweepSamplesAhead;
-    const long react = seen + sc.plant.delay_steps + 1;
-    // the last sample on the straight, and how many samples before it the
-    // speeds may change: a robot that leaves the straight early is off
-    // the reference already there
+    // before: the last sample on the straight
     const long before = static_cast<long>(std::floor(j.time / t0 + 1e-6));
+    const long seen = before + 1 - kSweepSamplesAhead;
+    const long react = seen + sc.plant.delay_steps + 1;
+    // speeds that may change before the corner leave the straight early,
+    // which is off the reference already there
     const double early_reach = before > react ? reach(before - react) : 0.0;
-    double previous = -1e300, peak = 0, highest = -1e300;
+    double previous = -1e300, highest = -1e300;
     std::vector<std::array<double, 4>> trace;
     for (long k = static_cast<long>(std::ceil(j.time / t0 - 1e-6)); k < steps; ++k) {
       const double s = k * t0 - j.time;
@@ -480,7 +480,6 @@ ReachBound reach_bound(const Scenario& sc) {
       // Delta s - P is concave in k: once negative and falling, it stays so
       if (s >= j.gap || (e < 0 && e < previous)) break;
       bound[k] = std::max(bound[k], e);
-      peak = std::max(peak, e);
       highest = std::max(highest, e);
       trace.push_back({s, j.size * s, off, e});
       previous = e;
@@ -490,8 +489,8 @@ ReachBound reach_bound(const Scenario& sc) {
     // P(k - react) - early_reach after it: e(k) >= Delta s - D -
     // (P(k - react) - early_reach). The peak is at least max(D, G - D),
     // G = highest + early_reach, for the best D in [0, early_reach].
-    if (early_reach > 0 && highest > -1e300)
-      peak = std::max(peak, std::max(0.5 * (highest + early_reach), highest));
+    double peak = std::max(0.0, highest);
+    if (early_reach > 0) peak = std::max(peak, 0.5 * (highest + early_reach));
     if (peak > b.peak_causal) {
       b.peak_causal = peak;
       b.worst_jump = j.size;
