@@ -67,10 +67,10 @@ sliding:                   # surface (6)-(7) and reaching law (11)
                            # linear floor waits until the limit detector has put the linear limit to
                            # the test (a ramp followed, or the limit lowered or raised): a softer push
                            # hides a firmware limit (chosen on the sweep's seed 1)
-  far_g_max_ratio: [1.5, 0.0] # [-], 0 or >= 1: that floor is at most this many times g_hat (0 = no
-                           # cap): a loaded robot at g_hat 0.1 pushed as if at 0.3 never closed S on
-                           # the linear channel, where the detector then took its lag for a limit
-                           # (the cap on the angular channel too lost on the sweep's seeds 1, 3, 4)
+  far_g_max_ratio: [3.0, 0.0] # [-], 0 or >= 1: that floor is at most this many times g_hat (0 = no
+                           # cap): a loaded robot at g_hat 0.05 pushed as if at 0.3 closes S too
+                           # slowly on the linear channel; 3 was chosen among 1.5, 2, 2.5, 3, 4 and
+                           # none on the sweep's seeds 1, 3, 4 (the cap on the angular channel lost)
   far_width: [0.1, 0.1]    # [m/s, rad/s]: |S| at which half of that floor is in effect
   eta: [0.01, 0.01]        # eta_i [m/s^2, rad/s^2]: eta T0 sign(S) term
   boundary_layer: [0.0, 0.0] # [m/s, rad/s]; 0 = sign(S) as in the paper, > 0 = S/phi saturated

@@ -95,7 +95,7 @@ static void default_sliding(nasmc_settings *s)
         s->alpha_near_width[i] = 0.03;
         s->alpha_near_gain[i] = 2.5;
         s->far_g_floor[i] = 0.3;
-        s->far_g_max_ratio[i] = i == 0 ? 1.5 : 0.0;
+        s->far_g_max_ratio[i] = i == 0 ? 3.0 : 0.0;
         s->far_width[i] = 0.1;
         s->eta[i] = 0.01;
         s->boundary_layer[i] = 0.0;

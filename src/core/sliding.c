@@ -272,9 +272,9 @@ static double reaching_rate(const nasmc_settings *set, int delay, int i, double 
  * effect to the test: a hidden firmware limit shows in the full ramps of
  * (16), and a softer push hid the P2's 0.3 m/s^2 while g_hat, learning
  * through the wrong limit, fell to a third of the robot's. The floor is
- * at most far_g_max_ratio g_hat: a loaded robot at g 0.1 pushed as if at
- * 0.3 (seed 3 case 54 of the sweep) never closed S, and the detector took
- * its lag for a limit. */
+ * at most far_g_max_ratio g_hat: a loaded robot at g 0.05 pushed as if at
+ * 0.3 closes S too slowly (seed 3 case 54 of the sweep: 16 mm at 1.5 g_hat,
+ * 21 at 3, 38 without the cap). */
 static double command_gain(const nasmc_controller *c, int i, double surface, double g)
 {
     const nasmc_settings *s = &c->settings;
