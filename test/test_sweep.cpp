@@ -468,6 +468,38 @@ TEST(SweepFirmware, AToldLimitStaysOnSluggishRobots) {
   }
 }
 
+// Told, the heaviest robots at sharp turns: a Pioneer 3DX without laser
+// (theta1 0.53 s, g 0.19) loaded x1.7-2.5, on waypoints and squares at
+// 0.29-0.48 m/s. The linear floor far from S = 0 at most 1.5 g_hat pushed
+// them as if at g_hat 0.1-0.3: braked to a near stop at each sharp turn,
+// they fell far behind, where smc, whose nominal g of 0.33 brakes them
+// less, did not. At most 3 g_hat, the default, the NA-SMC comes closer to smc.
+TEST(SweepFirmware, HeavyRobotsAreNotBrakedHardAtSharpTurns) {
+  const std::array<std::array<int, 2>, 6> cases = {
+      {{1, 163}, {1, 27}, {1, 203}, {3, 288}, {4, 224}, {4, 120}}};
+  double log_default = 0.0, log_low_cap = 0.0;
+  for (const auto& sc : cases) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(sc[0], sc[1]);
+    const nasmc::Scenario scenario = nasmc::sweep_scenario(c, SweepMode::kTold);
+    SCOPED_TRACE(c.summary);
+    ASSERT_EQ(c.robot, "p3dx_without_laser");
+    nasmc_settings s = nasmc::settings_for_scenario(scenario, "", NASMC_NASMC);
+    ASSERT_EQ(s.far_g_max_ratio[0], 3.0);
+    const double na = nasmc::run_sweep(scenario, s).metrics.rms_position_error_after_settle_m;
+    s.far_g_max_ratio[0] = 1.5;
+    const double low = nasmc::run_sweep(scenario, s).metrics.rms_position_error_after_settle_m;
+    const double smc =
+        nasmc::run_sweep(scenario, NASMC_SMC).metrics.rms_position_error_after_settle_m;
+    std::printf("[ measured ] seed %d case %d: NA-SMC %.1f mm (cap 1.5: %.1f), smc %.1f mm\n",
+                sc[0], sc[1], 1e3 * na, 1e3 * low, 1e3 * smc);
+    log_default += std::log(na / smc) / cases.size();
+    log_low_cap += std::log(low / smc) / cases.size();
+  }
+  // geometric means of NA-SMC / smc: 1.17 at the default, 1.31 at 1.5
+  EXPECT_LT(std::exp(log_default), 1.25);
+  EXPECT_LT(log_default, log_low_cap - std::log(1.05));
+}
+
 // Not told, a firmware limit between the floor and the default shows
 // only at the ends of the path's ramps, a sample or two each: seed 1 case
 // 112 (a 2.94 m pentagon at 0.244 m/s, 0.382 m/s^2 on a Pioneer 3DX) kept
