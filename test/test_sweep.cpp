@@ -470,10 +470,11 @@ TEST(SweepFirmware, AToldLimitStaysOnSluggishRobots) {
 
 // Told, the heaviest robots at sharp turns: a Pioneer 3DX without laser
 // (theta1 0.53 s, g 0.19) loaded x1.7-2.5, on waypoints and squares at
-// 0.29-0.48 m/s. The linear floor far from S = 0 at most 1.5 g_hat pushed
-// them as if at g_hat 0.1-0.3: braked to a near stop at each sharp turn,
-// they fell far behind, where smc, whose nominal g of 0.33 brakes them
-// less, did not. At most 3 g_hat, the default, the NA-SMC comes closer to smc.
+// 0.29-0.48 m/s (g_hat ~0.08). With the linear floor far from S = 0 at
+// most 1.5 g_hat they were pushed nearly as hard as (16) with their own
+// g_hat: braked to a near stop at each sharp turn, they fell far behind,
+// where smc, whose nominal g of 0.33 brakes them less, did not. At most
+// 3 g_hat, the default, the NA-SMC comes closer to smc.
 TEST(SweepFirmware, HeavyRobotsAreNotBrakedHardAtSharpTurns) {
   const std::array<std::array<int, 2>, 6> cases = {
       {{1, 163}, {1, 27}, {1, 203}, {3, 288}, {4, 224}, {4, 120}}};
