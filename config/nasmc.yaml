@@ -103,6 +103,14 @@ adaptation:                # (17)-(19), (28)-(30)
   rls_forgetting: 0.98     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10 = 0.82; follows load changes
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
+  rls_change_threshold: [4.0, 0.0] # [-], 0 (off) or >= 1: an a priori error above this many times its
+                           # running spread (a load step) widens P along the regressor, so g_hat follows
+                           # in a few samples instead of seconds (status model_changed). Linear only: the
+                           # angular error jumps at every turn
+  rls_change_covariance: 0.3 # q^T P q after that widening [-]: the sample moves the fit 0.3/(mu + 0.3)
+                           # of the way
+  rls_change_max_delay: 1  # [samples]: no widening while the delay in effect is longer; there a corner's
+                           # prediction error is mostly the rollout's across the delay
   leakage: 1.0e-5          # sigma in [0, 0.1]: Wf, Wdelta *= 1 - sigma after each update. The wide
                            # Gaussians are nearly collinear, so noise walks the weights along combinations
                            # that leave f_hat unchanged; this stops the walk (test_soak, 10^7 steps)

@@ -84,4 +84,5 @@ uint32 STATUS_REF_LIMITED = 64
 uint32 STATUS_OUTPUT_GUARDED = 128
 uint32 STATUS_LIMIT_OBSERVED = 256    # accel_limit lowered below max_accel
 uint32 STATUS_GOVERNOR_ACTIVE = 512   # the reference clock runs slow or catches up
+uint32 STATUS_MODEL_CHANGED = 1024    # the prediction error jumped: the least squares P was widened
 uint32 status

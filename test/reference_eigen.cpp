@@ -177,6 +177,7 @@ NasmcReference::NasmcReference(const nasmc_settings& settings, const nasmc_state
     for (int j = 0; j < NASMC_RLS_PARAMS; ++j)
       for (int l = 0; l < NASMC_RLS_PARAMS; ++l) rls_cov_[i](j, l) = initial.rls_cov[i][j][l];
   }
+  rls_error_var_ = vec2(initial.rls_error_var);
   e_sum_ = vec2(initial.e_sum);
   x_prev_ = vec2(initial.x_prev);
   u_prev_ = vec2(initial.fw.applied);
@@ -222,6 +223,7 @@ nasmc_state NasmcReference::initial_state(const nasmc_settings& settings) {
   st.fw.quiet[0] = st.fw.quiet[1] = NASMC_DETECT_WINDOW + 1;
   for (auto& p : st.rls_cov)
     for (int j = 0; j < NASMC_RLS_PARAMS; ++j) p[j][j] = settings.rls_initial_covariance;
+  for (auto& v : st.rls_error_var) v = NASMC_RLS_CHANGE_ERROR_INIT * NASMC_RLS_CHANGE_ERROR_INIT;
   return st;
 }
 
@@ -344,6 +346,24 @@ const Output& NasmcReference::step(const nasmc_input& in) {
           q << phi_prev_, g_reg;
           MatrixXd& p = rls_cov_[i];
           const double mu = st_.rls_forgetting;
+          // A jump of the error far outside its running spread: P += beta q q^T,
+          // beta such that q^T P q reaches rls_change_covariance (delay here is 0).
+          const double threshold = st_.rls_change_threshold[i];
+          if (threshold > 0.0) {
+            const double floor = NASMC_RLS_CHANGE_ERROR_FLOOR;
+            const double e2 = prediction_error * prediction_error;
+            const double spread2 = std::max(rls_error_var_(i), floor * floor);
+            const double qpq = q.dot(p * q);
+            const double qq = q.squaredNorm();
+            if (e2 > threshold * threshold * spread2 && qpq < st_.rls_change_covariance &&
+                qq > 0.0 && st_.rls_change_max_delay >= 0.0) {
+              p += (st_.rls_change_covariance - qpq) / (qq * qq) * (q * q.transpose());
+              out_.status |= NASMC_STATUS_MODEL_CHANGED;
+            }
+            rls_error_var_(i) +=
+                NASMC_RLS_CHANGE_ERROR_RATE *
+                (std::min(e2, threshold * threshold * rls_error_var_(i)) - rls_error_var_(i));
+          }
           const VectorXd gain = p * q / (mu + q.dot(p * q));
           VectorXd theta(NASMC_RLS_PARAMS);
           theta << w_f_.row(i).transpose(), w_g_(i);

@@ -114,7 +114,8 @@ class NasmcReference {
   VectorXd oracle_kappa_, nominal_kappa_;
   // State.
   MatrixXd w_f_, w_delta_;
-  MatrixXd rls_cov_[2];  // P_i, (m + 1) x (m + 1)
+  MatrixXd rls_cov_[2];     // P_i, (m + 1) x (m + 1)
+  VectorXd rls_error_var_;  // running spread^2 of the a priori error
   VectorXd w_g_, e_sum_, x_prev_, u_prev_, s_prev_, x_pred_, phi_prev_, psi_prev_;
   VectorXd e_p_prev_;
   Eigen::VectorXi clipped_prev_;

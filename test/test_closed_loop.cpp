@@ -228,6 +228,32 @@ TEST(ClosedLoop, CornerPreviewLeavesSmoothPathsAloneAndEasesCorners) {
   EXPECT_GT(most, 0);  // it acted
 }
 
+// The least squares fit's change detector (adaptation.rls_change_threshold)
+// on robots that do not change: the shipped scenarios without a load
+// change, noise, slip, a delay and firmware limits included. It fires on a
+// handful of samples at most: the noise-free nominal pentagon's corners
+// (5 of 1500), the first seconds of an untold limit (2).
+TEST(ClosedLoop, NoModelChangeIsSeenOnARobotThatDoesNotChange) {
+  for (const char* name : {"pentagon_nominal", "circle", "lemniscate", "pentagon_odometry_noise",
+                           "pentagon_strong_slip", "square_waypoints", "pentagon_delay",
+                           "firmware/pentagon_firmware_p3dx", "firmware/circle_slow_untold",
+                           "firmware/waypoints_firmware"}) {
+    const Scenario sc = nasmc::load_scenario(scenario_path(name));
+    ASSERT_EQ(sc.plant.load_change_count, 0) << name;
+    Recorder rec;
+    run(sc, NASMC_NASMC, &rec);
+    long changed = 0, changed_after_settle = 0;
+    for (const auto& r : rec.records) {
+      if (!(r.output.status & NASMC_STATUS_MODEL_CHANGED)) continue;
+      ++changed;
+      changed_after_settle += r.time >= sc.settle_time;
+    }
+    std::printf("[ measured ] %s: model_changed in %ld samples, %ld after the settle time\n", name,
+                changed, changed_after_settle);
+    EXPECT_LE(changed, 10) << name;
+  }
+}
+
 TEST(ClosedLoop, RunsRepeatExactlyForTheSameSeed) {
   const Scenario sc = nasmc::load_scenario(scenario_path("pentagon_disturbed"));
   const Metrics a = run(sc, NASMC_NASMC);

@@ -401,4 +401,29 @@ TEST(ControllerStep, LeastSquaresCovarianceStaysCappedWithoutExcitation) {
   EXPECT_GT(max_trace, 0.99 * s.rls_max_trace);
 }
 
+// The change detector through a load change (x2.5 at 20 s): with the
+// delay in effect (2, fixed) above rls_change_max_delay it stays off,
+// since there a corner's prediction error is the rollout's; at or below it
+// it widens P; with the threshold at 0 never.
+TEST(ControllerStep, ModelChangeWaitsForADelayItMayTrust) {
+  auto widened_samples = [](double max_delay, double threshold) {
+    nasmc_settings s = default_settings(NASMC_NASMC);
+    s.delay_steps = 2;
+    s.rls_change_max_delay = max_delay;
+    s.rls_change_threshold[0] = s.rls_change_threshold[1] = threshold;
+    nasmc_plant_settings p = disturbed_plant();
+    p.delay_steps = 2;
+    p.load_changes[0].theta_scale[0] = p.load_changes[0].theta_scale[1] = 2.5;
+    Loop loop(s, p, pentagon());
+    int widened = 0;
+    loop.run(400, nullptr, [&](long, const nasmc_input&, const nasmc_output& out) {
+      widened += (out.status & NASMC_STATUS_MODEL_CHANGED) != 0;
+    });
+    return widened;
+  };
+  EXPECT_EQ(widened_samples(1.0, 4.0), 0);
+  EXPECT_GT(widened_samples(2.0, 4.0), 0);
+  EXPECT_EQ(widened_samples(2.0, 0.0), 0);
+}
+
 }  // namespace

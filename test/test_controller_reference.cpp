@@ -130,6 +130,19 @@ TEST(ControllerVsReference, NasmcLeastSquaresWithCapAndPredictionSignalMatches) 
   lockstep(s, disturbed_plant(), pentagon(), kLockstepSteps, nullptr, rough_inputs);
 }
 
+// The default law through a load change (x2.5 at 20 s), with the change
+// detector on both channels: the widened covariance matches too.
+TEST(ControllerVsReference, NasmcLeastSquaresWidenedOnTheLoadChangeMatches) {
+  nasmc_settings s = default_settings(NASMC_NASMC);
+  ASSERT_EQ(s.adaptation_law, NASMC_LAW_RLS);
+  s.rls_change_threshold[1] = s.rls_change_threshold[0];
+  nasmc_plant_settings p = disturbed_plant();
+  p.load_changes[0].theta_scale[0] = p.load_changes[0].theta_scale[1] = 2.5;
+  unsigned seen = 0;
+  lockstep(s, p, pentagon(), kLockstepSteps, &seen, rough_inputs);
+  EXPECT_TRUE(seen & NASMC_STATUS_MODEL_CHANGED);
+}
+
 TEST(ControllerVsReference, NasmcPlainMatchesOverAClosedLoop) {
   nasmc_settings s = default_settings(NASMC_NASMC);
   s.f_structure = NASMC_F_PLAIN;

@@ -125,6 +125,21 @@ TEST(ControllerInit, RefusesBadGains) {
   s = good;
   s.rls_max_trace = kNaN;
   expect_refused(s, {"rls_max_trace"}, "trace cap NaN");
+  for (double th : {0.5, -1.0, kNaN, 2e3}) {
+    s = good;
+    s.rls_change_threshold[1] = th;
+    expect_refused(s, {"rls_change_threshold[1]"}, "change threshold");
+  }
+  for (double cov : {0.0, kInf, 2e3}) {
+    s = good;
+    s.rls_change_covariance = cov;
+    expect_refused(s, {"rls_change_covariance"}, "change covariance");
+  }
+  for (double d : {-1.0, NASMC_MAX_DELAY_STEPS + 1.0, kNaN}) {
+    s = good;
+    s.rls_change_max_delay = d;
+    expect_refused(s, {"rls_change_max_delay"}, "change max delay");
+  }
   s = good;
   s.adaptation_law = static_cast<nasmc_adaptation_law>(7);
   expect_refused(s, {"adaptation.law"}, "unknown law");

@@ -501,6 +501,39 @@ TEST(SweepFirmware, HeavyRobotsAreNotBrakedHardAtSharpTurns) {
   EXPECT_LT(log_default, log_low_cap - std::log(1.05));
 }
 
+// Told, slow circles and figure eights whose robot's inertia doubles
+// (x1.7-2.5) mid-run: with P shrunk by steady tracking the least squares
+// g_hat took 2-5 s to follow (seed 1 case 234: 0.82 -> 0.29 over 5 s)
+// while smc and the PID keep their gains. The change detector
+// (adaptation.rls_change_threshold) widens P on the jump: RMS 0.59-0.80
+// and the peak after the settle time 0.48-0.73 of the detector off.
+TEST(SweepAdaptation, ALoadStepIsFollowedWithinSamples) {
+  const std::array<std::array<int, 2>, 4> cases = {{{1, 234}, {3, 285}, {1, 77}, {4, 178}}};
+  double log_ratio = 0.0;
+  for (const auto& sc : cases) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(sc[0], sc[1]);
+    const nasmc::Scenario scenario = nasmc::sweep_scenario(c, SweepMode::kTold);
+    SCOPED_TRACE(c.summary);
+    ASSERT_TRUE(c.klass == nasmc::SweepClass::kCircle || c.klass == nasmc::SweepClass::kLemniscate);
+    nasmc_settings s = nasmc::settings_for_scenario(scenario, "", NASMC_NASMC);
+    ASSERT_EQ(s.rls_change_threshold[0], 4.0);
+    const nasmc::SweepRun on = nasmc::run_sweep(scenario, s);
+    s.rls_change_threshold[0] = 0.0;
+    const nasmc::SweepRun off = nasmc::run_sweep(scenario, s);
+    const double na = on.metrics.rms_position_error_after_settle_m;
+    const double na_off = off.metrics.rms_position_error_after_settle_m;
+    std::printf(
+        "[ measured ] seed %d case %d: NA-SMC %.2f mm (detector off: %.2f), peak %.1f mm (%.1f)\n",
+        sc[0], sc[1], 1e3 * na, 1e3 * na_off, 1e3 * on.metrics.max_position_error_after_settle_m,
+        1e3 * off.metrics.max_position_error_after_settle_m);
+    EXPECT_LT(na, na_off);
+    EXPECT_LT(on.metrics.max_position_error_after_settle_m,
+              off.metrics.max_position_error_after_settle_m);
+    log_ratio += std::log(na / na_off) / cases.size();
+  }
+  EXPECT_LT(std::exp(log_ratio), 0.85);
+}
+
 // Not told, a firmware limit between the floor and the default shows
 // only at the ends of the path's ramps, a sample or two each: seed 1 case
 // 112 (a 2.94 m pentagon at 0.244 m/s, 0.382 m/s^2 on a Pioneer 3DX) kept

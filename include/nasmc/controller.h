@@ -80,6 +80,13 @@ typedef enum {
 
 /* Parameters one channel's least squares estimates: [W_fi, g_hat_i]. */
 #define NASMC_RLS_PARAMS (NASMC_NEURONS + 1)
+/* The running spread of the least squares fit's a priori error r_i(k)
+ * (m/s, rad/s), against which rls_change_threshold judges a jump: its
+ * value at start, its floor, and the share of r_i(k)^2 (capped at
+ * threshold^2 times the spread^2) each learning sample mixes in. */
+#define NASMC_RLS_CHANGE_ERROR_INIT 1e-2
+#define NASMC_RLS_CHANGE_ERROR_FLOOR 1e-3
+#define NASMC_RLS_CHANGE_ERROR_RATE 0.005
 
 typedef enum {
     NASMC_OK = 0,
@@ -102,10 +109,14 @@ enum {
     NASMC_STATUS_LIMIT_OBSERVED = 1u << 8,    /* the robot accelerates more
                                                  slowly than max_accel: the
                                                  limit in effect was lowered */
-    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9    /* the reference clock runs
+    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9,   /* the reference clock runs
                                                  slow or catches up */
+    NASMC_STATUS_MODEL_CHANGED = 1u << 10     /* the one-step prediction
+                                                 error jumped (a load change):
+                                                 the least squares covariance
+                                                 was widened along q */
 };
-#define NASMC_STATUS_BIT_COUNT 10
+#define NASMC_STATUS_BIT_COUNT 11
 
 /* RBF layer (14): phi_j(z) = exp(-||z - c_j||^2 / sigma_j^2) on scaled
  * inputs z_i = x_bar_i / scale_i. */
@@ -209,15 +220,24 @@ typedef struct {
                                       in the paper: doc/design.md, step 4) */
     double rls_initial_covariance; /* P_i(0) = p0 I, > 0 */
     double rls_max_trace;          /* trace(P_i) capped here, > 0 */
-    double leakage;                /* sigma in [0, 0.1]: W_f, W_delta *= 1 - sigma
-                                      after each update */
-    double weight_init_std;        /* random W_f, W_delta at start */
-    uint64_t seed;                 /* seed of that initialisation:
-                                      rng = seed, then w_f[0][0..m-1],
-                                      w_f[1][..], w_delta[0][..],
-                                      w_delta[1][..] each =
-                                      weight_init_std *
-                                      nasmc_rng_normal(&rng) */
+    /* A changed robot (a load) under a P that long steady tracking has
+     * shrunk: when |r_i(k)| exceeds rls_change_threshold[i] times the
+     * running spread of r_i, P_i is widened along q to q^T P_i q =
+     * rls_change_covariance, so this sample moves g_hat most of the way
+     * (NASMC_STATUS_MODEL_CHANGED). Not while the delay in effect exceeds
+     * rls_change_max_delay: there a corner's error is the rollout's. */
+    double rls_change_threshold[2]; /* [-], 0 (off) or in [1, 1e3] */
+    double rls_change_covariance;   /* [-], in (0, 1e3] */
+    double rls_change_max_delay;    /* [samples], in [0, NASMC_MAX_DELAY_STEPS] */
+    double leakage;                 /* sigma in [0, 0.1]: W_f, W_delta *= 1 - sigma
+                                       after each update */
+    double weight_init_std;         /* random W_f, W_delta at start */
+    uint64_t seed;                  /* seed of that initialisation:
+                                       rng = seed, then w_f[0][0..m-1],
+                                       w_f[1][..], w_delta[0][..],
+                                       w_delta[1][..] each =
+                                       weight_init_std *
+                                       nasmc_rng_normal(&rng) */
 
     /* PID baseline: u = x_ref + kp e_p + ki sum e_p T0 + kd de_p/T0,
      * e_p = x_ref - x. */
@@ -318,9 +338,10 @@ typedef struct {
     double theta_hat[6];            /* adaptive: theta estimate */
     /* RLS covariance P_i of [W_fi, g_hat_i], symmetric */
     double rls_cov[2][NASMC_RLS_PARAMS][NASMC_RLS_PARAMS];
-    int clipped_prev[2]; /* u(k-1) was clipped on that channel */
-    int have_prev;       /* step k-1 was a valid step */
-    uint64_t steps;      /* valid steps taken */
+    double rls_error_var[2]; /* running spread^2 of r_i(k) */
+    int clipped_prev[2];     /* u(k-1) was clipped on that channel */
+    int have_prev;           /* step k-1 was a valid step */
+    uint64_t steps;          /* valid steps taken */
     nasmc_firmware_state fw;
     /* reference governor */
     double reference_rate, reference_lag;

@@ -127,6 +127,8 @@ void nasmc_controller_reset(nasmc_controller *c)
     st->w_g[0] = s->g_init[0];
     st->w_g[1] = s->g_init[1];
     for (i = 0; i < 2; ++i) nasmc_rls_reset(st->rls_cov[i], s->rls_initial_covariance);
+    for (i = 0; i < 2; ++i)
+        st->rls_error_var[i] = NASMC_RLS_CHANGE_ERROR_INIT * NASMC_RLS_CHANGE_ERROR_INIT;
     for (i = 0; i < 6; ++i) st->theta_hat[i] = s->adaptive_theta_init.theta[i];
     nasmc_firmware_reset(c);
     st->reference_rate = 1.0;
@@ -271,8 +273,9 @@ void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[
 }
 
 static const char *const kStatusName[NASMC_STATUS_BIT_COUNT] = {
-    "input_rejected",    "speed_limited", "accel_limited",  "weights_projected", "g_clamped",
-    "adaptation_frozen", "ref_limited",   "output_guarded", "limit_observed",    "governor_active"};
+    "input_rejected", "speed_limited",     "accel_limited", "weights_projected",
+    "g_clamped",      "adaptation_frozen", "ref_limited",   "output_guarded",
+    "limit_observed", "governor_active",   "model_changed"};
 
 const char *nasmc_status_bit_name(int bit)
 {

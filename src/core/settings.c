@@ -133,6 +133,12 @@ static void default_adaptation(nasmc_settings *s)
     s->rls_forgetting = RLS_FORGETTING;
     s->rls_initial_covariance = RLS_P0;
     s->rls_max_trace = RLS_MAX_TRACE;
+    /* linear only: the angular regressor is excited at turns, where the
+     * error is mostly the corner's */
+    s->rls_change_threshold[0] = 4.0;
+    s->rls_change_threshold[1] = 0.0;
+    s->rls_change_covariance = 0.3;
+    s->rls_change_max_delay = 1.0;
     s->leakage = LEAKAGE;
     s->weight_init_std = 0.01;
     s->seed = 1;
@@ -367,6 +373,16 @@ static nasmc_error validate_adaptation(const nasmc_settings *s, nasmc_error_info
             "adaptation.rls_max_trace must be in [%d * rls_initial_covariance, 1e9] "
             "(got %g)",
             NASMC_RLS_PARAMS, s->rls_max_trace);
+    for (i = 0; i < 2; ++i)
+        REQUIRE(s->rls_change_threshold[i] == 0.0 || in_range(s->rls_change_threshold[i], 1.0, 1e3),
+                "adaptation.rls_change_threshold[%d] must be 0 or in [1, 1e3] (got %g)", i,
+                s->rls_change_threshold[i]);
+    REQUIRE(finite_positive(s->rls_change_covariance) && s->rls_change_covariance <= 1e3,
+            "adaptation.rls_change_covariance must be in (0, 1e3] (got %g)",
+            s->rls_change_covariance);
+    REQUIRE(in_range(s->rls_change_max_delay, 0.0, NASMC_MAX_DELAY_STEPS),
+            "adaptation.rls_change_max_delay must be in [0, %d] samples (got %g)",
+            NASMC_MAX_DELAY_STEPS, s->rls_change_max_delay);
     err = validate_rbf(&s->rbf_f, "rbf_f", info);
     if (err != NASMC_OK) return err;
     err = validate_rbf(&s->rbf_delta, "rbf_delta", info);

@@ -78,21 +78,62 @@ static void remember_prediction(nasmc_controller *c, const double x[2])
 
 /* ---- adaptation: (28)-(30) or least squares ---------------------------- */
 
+/* A robot that changed (a load step) shows as an a priori error far
+ * outside the fit's running spread, while a P that steady tracking has
+ * shrunk along q (q^T P q of a few hundredths) would take seconds to
+ * follow it. Widening P by beta q q^T to q^T P q = rls_change_covariance
+ * lets this sample move [W_fi, g_hat_i] most of the way. Updates pq and
+ * den to the widened P; returns 1 if it widened. */
+static int widen_on_change(nasmc_controller *c, int i, const double *q, double *pq, double *den,
+                           double err)
+{
+    enum { P = NASMC_RLS_PARAMS };
+    const nasmc_settings *s = &c->settings;
+    nasmc_state *st = &c->state;
+    const double threshold = s->rls_change_threshold[i];
+    const double floor2 = NASMC_RLS_CHANGE_ERROR_FLOOR * NASMC_RLS_CHANGE_ERROR_FLOOR;
+    const double var = st->rls_error_var[i] > floor2 ? st->rls_error_var[i] : floor2;
+    const double qpq = *den - s->rls_forgetting;
+    const double e2 = err * err, cap = threshold * threshold * st->rls_error_var[i];
+    double qq = 0.0;
+    int j, l, widened = 0;
+    if (threshold <= 0.0) return 0;
+    for (j = 0; j < P; ++j) qq += q[j] * q[j];
+    if (e2 > threshold * threshold * var && qpq < s->rls_change_covariance && qq > 0.0 &&
+        st->fw.delay <= s->rls_change_max_delay) {
+        const double beta = (s->rls_change_covariance - qpq) / (qq * qq);
+        double(*p)[P] = st->rls_cov[i];
+        for (j = 0; j < P; ++j) {
+            for (l = j; l < P; ++l) {
+                p[j][l] += beta * (q[j] * q[l]);
+                p[l][j] = p[j][l];
+            }
+        }
+        for (j = 0; j < P; ++j) pq[j] += (beta * qq) * q[j];
+        *den = s->rls_forgetting + s->rls_change_covariance;
+        widened = 1;
+    }
+    /* a jump enters the spread capped, so one outlier does not hide the next */
+    st->rls_error_var[i] +=
+        NASMC_RLS_CHANGE_ERROR_RATE * ((e2 < cap ? e2 : cap) - st->rls_error_var[i]);
+    return widened;
+}
+
 /* One exponentially weighted least squares step of both channels: channel
  * i has the regressor q_i = [phi(k-1), v_i(k-1)], the parameters
  * [W_fi, g_hat_i] and the a priori error err[i]. The channels are
  * independent; they share the loops so that their arithmetic overlaps.
  * pq_j pq_l is bitwise pq_l pq_j, so a symmetric P stays exactly
  * symmetric. A covariance that lost positivity or finiteness restarts
- * from p0 I. */
-static void fit_least_squares(nasmc_controller *c, const double v[2], const double err[2],
-                              const int learn[2])
+ * from p0 I. Returns whether a channel's P was widened on a change. */
+static int fit_least_squares(nasmc_controller *c, const double v[2], const double err[2],
+                             const int learn[2])
 {
     enum { P = NASMC_RLS_PARAMS, N = NASMC_NEURONS };
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
     double q[2][P], pq[2][P], den[2], inv[2], trace[2] = {0.0, 0.0};
-    int i, j, l, positive[2] = {1, 1};
+    int i, j, l, positive[2] = {1, 1}, widened = 0;
     for (i = 0; i < 2; ++i) {
         for (j = 0; j < N; ++j) q[i][j] = st->phi_prev[j];
         q[i][N] = v[i];
@@ -105,6 +146,8 @@ static void fit_least_squares(nasmc_controller *c, const double v[2], const doub
             for (j = 0; j < P; ++j) pq[i][j] += st->rls_cov[i][l][j] * q[i][l];
     for (i = 0; i < 2; ++i) {
         for (j = 0; j < P; ++j) den[i] += q[i][j] * pq[i][j];
+        if (learn[i] && isfinite(den[i]))
+            widened |= widen_on_change(c, i, q[i], pq[i], &den[i], err[i]);
         inv[i] = 1.0 / den[i];
     }
     for (i = 0; i < 2; ++i) {
@@ -139,6 +182,7 @@ static void fit_least_squares(nasmc_controller *c, const double v[2], const doub
                 for (l = 0; l < P; ++l) p[j][l] *= scale;
         }
     }
+    return widened;
 }
 
 /* (28)-(29): W_fi and g_hat_i along their regressors, driven by err. */
@@ -189,9 +233,10 @@ static int adapt_weights(nasmc_controller *c, const nasmc_step_context *ctx, nas
         prediction_error[i] = ctx->x_meas[i] - c->state.x_pred[i];
         err[i] = by_surface ? ctx->s[i] : prediction_error[i];
     }
-    if (s->adaptation_law == NASMC_LAW_RLS)
-        fit_least_squares(c, g_reg, prediction_error, ctx->learn);
-    else
+    if (s->adaptation_law == NASMC_LAW_RLS) {
+        if (fit_least_squares(c, g_reg, prediction_error, ctx->learn))
+            out->status |= NASMC_STATUS_MODEL_CHANGED;
+    } else
         fit_gradient(c, g_reg, err, ctx->learn);
     for (i = 0; i < 2; ++i) {
         if (!ctx->learn[i]) continue;

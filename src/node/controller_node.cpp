@@ -585,6 +585,11 @@ void ControllerNode::report_step_output(const nasmc_output& out) {
                       limits_in_effect_.max_accel[0].source.c_str(),
                       limits_in_effect_.max_accel[1].value,
                       limits_in_effect_.max_accel[1].source.c_str());
+  if (out.status & NASMC_STATUS_MODEL_CHANGED)
+    ROS_INFO_THROTTLE(10.0,
+                      "the speed prediction error jumped (a load change?): the least squares fit "
+                      "reopened its covariance; g_hat now [%.3f, %.3f]",
+                      out.g_hat[0], out.g_hat[1]);
   if (out.delay_steps != last_delay_steps_) {
     ROS_INFO("command delay in effect: %d samples (%s)", out.delay_steps,
              controller_.settings.delay_steps == NASMC_DELAY_AUTO
