@@ -104,9 +104,10 @@ adaptation:                # (17)-(19), (28)-(30)
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
   rls_change_threshold: [4.0, 0.0] # [-], 0 (off) or >= 1: an a priori error above this many times its
-                           # running spread (a load step) widens P along the regressor, so g_hat follows
-                           # in a few samples instead of seconds (status model_changed). Linear only: the
-                           # angular error jumps at every turn
+                           # running spread (a load step) widens P along the regressor, so the fit's
+                           # prediction error is back at its level within 2 s, not after 24 s (seed 1
+                           # case 234; status model_changed). Linear only: the angular error jumps at
+                           # every turn
   rls_change_covariance: 0.3 # q^T P q after that widening [-]: the sample moves the fit 0.3/(mu + 0.3)
                            # of the way
   rls_change_max_delay: 1  # [samples]: no widening while the delay in effect is longer; there a corner's

@@ -501,12 +501,14 @@ TEST(SweepFirmware, HeavyRobotsAreNotBrakedHardAtSharpTurns) {
   EXPECT_LT(log_default, log_low_cap - std::log(1.05));
 }
 
-// Told, slow circles and figure eights whose robot's inertia doubles
-// (x1.7-2.5) mid-run: with P shrunk by steady tracking the least squares
-// g_hat took 2-5 s to follow (seed 1 case 234: 0.82 -> 0.29 over 5 s)
-// while smc and the PID keep their gains. The change detector
-// (adaptation.rls_change_threshold) widens P on the jump: RMS 0.59-0.80
-// and the peak after the settle time 0.48-0.73 of the detector off.
+// Told, slow circles and figure eights whose robot's inertia rises
+// x1.6-2.5 mid-run: with P shrunk by steady tracking the least squares
+// fit followed slowly (seed 1 case 234: its one-step prediction error
+// 20.7 mm/s RMS in the 2 s after the step, 10.5 in the next 2 s, 2.5-4.1
+// before it) while smc and the PID keep their gains. The change detector
+// (adaptation.rls_change_threshold) widens P on the jump (11.5, then
+// 3.7): RMS 0.59-0.80 and the peak after the settle time 0.48-0.73 of the
+// detector off.
 TEST(SweepAdaptation, ALoadStepIsFollowedWithinSamples) {
   const std::array<std::array<int, 2>, 4> cases = {{{1, 234}, {3, 285}, {1, 77}, {4, 178}}};
   double log_ratio = 0.0;

@@ -223,8 +223,8 @@ typedef struct {
     /* A changed robot (a load) under a P that long steady tracking has
      * shrunk: when |r_i(k)| exceeds rls_change_threshold[i] times the
      * running spread of r_i, P_i is widened along q to q^T P_i q =
-     * rls_change_covariance, so this sample moves g_hat most of the way
-     * (NASMC_STATUS_MODEL_CHANGED). Not while the delay in effect exceeds
+     * rls_change_covariance, so this sample moves the fit [W_fi, g_hat_i]
+     * most of the way (NASMC_STATUS_MODEL_CHANGED). Not while the delay in effect exceeds
      * rls_change_max_delay: there a corner's error is the rollout's. */
     double rls_change_threshold[2]; /* [-], 0 (off) or in [1, 1e3] */
     double rls_change_covariance;   /* [-], in (0, 1e3] */
