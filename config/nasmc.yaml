@@ -105,8 +105,8 @@ adaptation:                # (17)-(19), (28)-(30)
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
   rls_change_threshold: [4.0, 0.0] # [-], 0 (off) or >= 1: an a priori error above this many times its
                            # running spread (a load step) widens P along the regressor, so the fit's
-                           # prediction error is back at its level within 2 s, not after 24 s (seed 1
-                           # case 234; status model_changed). Linear only: the angular error jumps at
+                           # prediction error is back at its level 2 s after it, not 24 s (seed 1 case
+                           # 234; status model_changed). Linear only: the angular error jumps at
                            # every turn
   rls_change_covariance: 0.3 # q^T P q after that widening [-]: the sample moves the fit 0.3/(mu + 0.3)
                            # of the way
