@@ -103,11 +103,12 @@ adaptation:                # (17)-(19), (28)-(30)
   rls_forgetting: 0.98     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10 = 0.82; follows load changes
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
-  rls_change_threshold: [4.0, 0.0] # [-], 0 (off) or >= 1: an a priori error above this many times its
+  rls_change_threshold: [4.0, 4.0] # [-], 0 (off) or >= 1: an a priori error above this many times its
                            # running spread (a load step) widens P along the regressor, so the fit's
                            # prediction error is back at its level 2 s after it, not 24 s (seed 1 case
-                           # 234; status model_changed). Linear only: the angular error jumps at
-                           # every turn
+                           # 234), and puts g_hat's own variance back to at least p0, so the next corners
+                           # teach the new g_hat (seed 1 case 56: within 5 % in 9 s, not 25 %
+                           # 25 s on); status model_changed
   rls_change_covariance: 0.3 # q^T P q after that widening [-]: the sample moves the fit 0.3/(mu + 0.3)
                            # of the way
   rls_change_max_delay: 1  # [samples]: no widening while the delay in effect is longer; there a corner's

@@ -347,10 +347,12 @@ const Output& NasmcReference::step(const nasmc_input& in) {
           MatrixXd& p = rls_cov_[i];
           const double mu = st_.rls_forgetting;
           // A jump of the error far outside its running spread: P += beta q q^T,
-          // beta such that q^T P q reaches rls_change_covariance (delay here is 0).
+          // beta such that q^T P q reaches rls_change_covariance (delay here is
+          // 0), then g_hat's diagonal entry raised to at least P(0)'s.
           const double threshold = st_.rls_change_threshold[i];
           if (threshold > 0.0) {
-            const double floor = NASMC_RLS_CHANGE_ERROR_FLOOR;
+            const double floor =
+                i == 0 ? NASMC_RLS_CHANGE_ERROR_FLOOR_LINEAR : NASMC_RLS_CHANGE_ERROR_FLOOR_ANGULAR;
             const double e2 = prediction_error * prediction_error;
             const double spread2 = std::max(rls_error_var_(i), floor * floor);
             const double qpq = q.dot(p * q);
@@ -358,6 +360,8 @@ const Output& NasmcReference::step(const nasmc_input& in) {
             if (e2 > threshold * threshold * spread2 && qpq < st_.rls_change_covariance &&
                 qq > 0.0 && st_.rls_change_max_delay >= 0.0) {
               p += (st_.rls_change_covariance - qpq) / (qq * qq) * (q * q.transpose());
+              const int g = NASMC_NEURONS;
+              p(g, g) = std::max(p(g, g), st_.rls_initial_covariance);
               out_.status |= NASMC_STATUS_MODEL_CHANGED;
             }
             rls_error_var_(i) +=

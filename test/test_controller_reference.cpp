@@ -131,11 +131,11 @@ TEST(ControllerVsReference, NasmcLeastSquaresWithCapAndPredictionSignalMatches) 
 }
 
 // The default law through a load change (x2.5 at 20 s), with the change
-// detector on both channels: the widened covariance matches too.
+// detector on both channels (the default): the widened covariance matches too.
 TEST(ControllerVsReference, NasmcLeastSquaresWidenedOnTheLoadChangeMatches) {
   nasmc_settings s = default_settings(NASMC_NASMC);
   ASSERT_EQ(s.adaptation_law, NASMC_LAW_RLS);
-  s.rls_change_threshold[1] = s.rls_change_threshold[0];
+  ASSERT_GT(s.rls_change_threshold[1], 0.0);
   nasmc_plant_settings p = disturbed_plant();
   p.load_changes[0].theta_scale[0] = p.load_changes[0].theta_scale[1] = 2.5;
   unsigned seen = 0;

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <string>
 
+#include "nasmc/model.h"
 #include "nasmc/sweep.hpp"
 
 namespace {
@@ -519,8 +521,9 @@ TEST(SweepAdaptation, ALoadStepIsFollowedWithinSamples) {
     ASSERT_TRUE(c.klass == nasmc::SweepClass::kCircle || c.klass == nasmc::SweepClass::kLemniscate);
     nasmc_settings s = nasmc::settings_for_scenario(scenario, "", NASMC_NASMC);
     ASSERT_EQ(s.rls_change_threshold[0], 4.0);
+    ASSERT_EQ(s.rls_change_threshold[1], 4.0);
     const nasmc::SweepRun on = nasmc::run_sweep(scenario, s);
-    s.rls_change_threshold[0] = 0.0;
+    s.rls_change_threshold[0] = s.rls_change_threshold[1] = 0.0;
     const nasmc::SweepRun off = nasmc::run_sweep(scenario, s);
     const double na = on.metrics.rms_position_error_after_settle_m;
     const double na_off = off.metrics.rms_position_error_after_settle_m;
@@ -534,6 +537,67 @@ TEST(SweepAdaptation, ALoadStepIsFollowedWithinSamples) {
     log_ratio += std::log(na / na_off) / cases.size();
   }
   EXPECT_LT(std::exp(log_ratio), 0.85);
+}
+
+// g_hat_i at a time of a run, for each channel.
+class GainProbe : public nasmc::StepObserver {
+ public:
+  explicit GainProbe(double at) : at_(at) {}
+  void on_step(const nasmc::StepRecord& r) override {
+    if (r.time <= at_ + 1e-9) std::memcpy(g, r.output.g_hat, sizeof(g));
+  }
+  double g[2] = {0, 0};
+
+ private:
+  double at_;
+};
+
+// Told, polygons whose robot's inertia rises x1.2-2.5 mid-run, at most
+// one sample of delay: the corners teach g_hat, but with its entry of P
+// shrunk by the corners before the step they taught it slowly (seed 1
+// case 56, a square, T0/theta1 0.50 -> 0.24: g_hat_linear 0.48 -> 0.34 in
+// 24 s). The change detector puts that entry back to p0: 10 s after the
+// step both channels' g_hat are within 15 % of the robot's T0/theta
+// (measured 0-5 %; detector off 33-63 % on the worse channel), and the
+// RMS after the step falls.
+TEST(SweepAdaptation, AfterALoadStepGHatFindsTheNewRobot) {
+  const std::array<std::array<int, 2>, 4> cases = {{{1, 56}, {1, 196}, {1, 264}, {1, 20}}};
+  for (const auto& sc : cases) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(sc[0], sc[1]);
+    const nasmc::Scenario scenario = nasmc::sweep_scenario(c, SweepMode::kTold);
+    SCOPED_TRACE(c.summary);
+    ASSERT_TRUE(c.klass == nasmc::SweepClass::kPolygon);
+    ASSERT_EQ(scenario.plant.load_change_count, 1);
+    ASSERT_LE(scenario.plant.delay_steps, 1);
+    const nasmc_load_change& load = scenario.plant.load_changes[0];
+    const double at = load.time + 10.0;
+    ASSERT_LT(at, scenario.duration);
+    nasmc_theta loaded = scenario.plant.theta;
+    for (int j = 0; j < 6; ++j) loaded.theta[j] *= load.theta_scale[j];
+    const nasmc_kappa kappa = nasmc_kappa_from_theta(&loaded, scenario.sample_time);
+    double g_true[2];
+    nasmc_dynamics_g(&kappa, g_true);
+
+    nasmc_settings s = nasmc::settings_for_scenario(scenario, "", NASMC_NASMC);
+    GainProbe on(at), off(at);
+    const nasmc::Metrics m_on = nasmc::run_closed_loop(scenario, s, &on);
+    s.rls_change_threshold[0] = s.rls_change_threshold[1] = 0.0;
+    const nasmc::Metrics m_off = nasmc::run_closed_loop(scenario, s, &off);
+    double worst_on = 0, worst_off = 0;
+    for (int i = 0; i < 2; ++i) {
+      worst_on = std::max(worst_on, std::fabs(on.g[i] / g_true[i] - 1.0));
+      worst_off = std::max(worst_off, std::fabs(off.g[i] / g_true[i] - 1.0));
+    }
+    std::printf(
+        "[ measured ] seed %d case %d: 10 s after the step g_hat [%.3f, %.3f] (detector off "
+        "[%.3f, %.3f]), robot [%.3f, %.3f]; RMS %.2f mm (%.2f)\n",
+        sc[0], sc[1], on.g[0], on.g[1], off.g[0], off.g[1], g_true[0], g_true[1],
+        1e3 * m_on.rms_position_error_after_settle_m,
+        1e3 * m_off.rms_position_error_after_settle_m);
+    EXPECT_LT(worst_on, 0.15);
+    EXPECT_GT(worst_off, 0.15);
+    EXPECT_LT(m_on.rms_position_error_after_settle_m, m_off.rms_position_error_after_settle_m);
+  }
 }
 
 // Not told, a firmware limit between the floor and the default shows

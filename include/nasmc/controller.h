@@ -82,10 +82,14 @@ typedef enum {
 #define NASMC_RLS_PARAMS (NASMC_NEURONS + 1)
 /* The running spread of the least squares fit's a priori error r_i(k)
  * (m/s, rad/s), against which rls_change_threshold judges a jump: its
- * value at start, its floor, and the share of r_i(k)^2 (capped at
- * threshold^2 times the spread^2) each learning sample mixes in. */
+ * value at start, its floor per channel, and the share of r_i(k)^2
+ * (capped at threshold^2 times the spread^2) each learning sample mixes
+ * in. The angular floor is the linear one at a Pioneer's control point
+ * (1 mm/s at a = 0.2 m): below it, on a noise-free robot, every turn's
+ * few mrad/s of model error looked like a change. */
 #define NASMC_RLS_CHANGE_ERROR_INIT 1e-2
-#define NASMC_RLS_CHANGE_ERROR_FLOOR 1e-3
+#define NASMC_RLS_CHANGE_ERROR_FLOOR_LINEAR 1e-3
+#define NASMC_RLS_CHANGE_ERROR_FLOOR_ANGULAR 5e-3
 #define NASMC_RLS_CHANGE_ERROR_RATE 0.005
 
 typedef enum {
@@ -224,8 +228,11 @@ typedef struct {
      * shrunk: when |r_i(k)| exceeds rls_change_threshold[i] times the
      * running spread of r_i, P_i is widened along q to q^T P_i q =
      * rls_change_covariance, so this sample moves the fit [W_fi, g_hat_i]
-     * most of the way (NASMC_STATUS_MODEL_CHANGED). Not while the delay in effect exceeds
-     * rls_change_max_delay: there a corner's error is the rollout's. */
+     * most of the way, and g_hat_i's own entry of P_i goes back to at
+     * least rls_initial_covariance, so the next corners teach g_hat_i as at
+     * the start (NASMC_STATUS_MODEL_CHANGED). Not while the delay in
+     * effect exceeds rls_change_max_delay: there a corner's error is the
+     * rollout's. */
     double rls_change_threshold[2]; /* [-], 0 (off) or in [1, 1e3] */
     double rls_change_covariance;   /* [-], in (0, 1e3] */
     double rls_change_max_delay;    /* [samples], in [0, NASMC_MAX_DELAY_STEPS] */

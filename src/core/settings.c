@@ -136,7 +136,7 @@ static void default_adaptation(nasmc_settings *s)
     /* linear only: the angular regressor is excited at turns, where the
      * error is mostly the corner's */
     s->rls_change_threshold[0] = 4.0;
-    s->rls_change_threshold[1] = 0.0;
+    s->rls_change_threshold[1] = 4.0;
     s->rls_change_covariance = 0.3;
     s->rls_change_max_delay = 1.0;
     s->leakage = LEAKAGE;

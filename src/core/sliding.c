@@ -82,8 +82,11 @@ static void remember_prediction(nasmc_controller *c, const double x[2])
  * outside the fit's running spread, while a P that steady tracking has
  * shrunk along q (q^T P q of a few hundredths) would take seconds to
  * follow it. Widening P by beta q q^T to q^T P q = rls_change_covariance
- * lets this sample move [W_fi, g_hat_i] most of the way. Updates pq and
- * den to the widened P; returns 1 if it widened. */
+ * lets this sample move [W_fi, g_hat_i] most of the way; q is mostly the
+ * features phi, so that moves W_fi. A load changes g = T0/theta1 above
+ * all, and the corners that would show it teach it slowly while P's
+ * g_hat entry is small: that entry goes back to at least p0, as at the
+ * start. Updates pq and den to the widened P; returns 1 if it widened. */
 static int widen_on_change(nasmc_controller *c, int i, const double *q, double *pq, double *den,
                            double err)
 {
@@ -91,7 +94,9 @@ static int widen_on_change(nasmc_controller *c, int i, const double *q, double *
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
     const double threshold = s->rls_change_threshold[i];
-    const double floor2 = NASMC_RLS_CHANGE_ERROR_FLOOR * NASMC_RLS_CHANGE_ERROR_FLOOR;
+    const double floor =
+        i == 0 ? NASMC_RLS_CHANGE_ERROR_FLOOR_LINEAR : NASMC_RLS_CHANGE_ERROR_FLOOR_ANGULAR;
+    const double floor2 = floor * floor;
     const double var = st->rls_error_var[i] > floor2 ? st->rls_error_var[i] : floor2;
     const double qpq = *den - s->rls_forgetting;
     const double e2 = err * err, cap = threshold * threshold * st->rls_error_var[i];
@@ -111,6 +116,13 @@ static int widen_on_change(nasmc_controller *c, int i, const double *q, double *
         }
         for (j = 0; j < P; ++j) pq[j] += (beta * qq) * q[j];
         *den = s->rls_forgetting + s->rls_change_covariance;
+        /* P += beta_g e_g e_g^T keeps P positive definite */
+        if (p[P - 1][P - 1] < s->rls_initial_covariance) {
+            const double beta_g = s->rls_initial_covariance - p[P - 1][P - 1];
+            p[P - 1][P - 1] = s->rls_initial_covariance;
+            pq[P - 1] += beta_g * q[P - 1];
+            *den += beta_g * (q[P - 1] * q[P - 1]);
+        }
         widened = 1;
     }
     /* a jump enters the spread capped, so one outlier does not hide the next */
