@@ -100,7 +100,8 @@ adaptation:                # (17)-(19), (28)-(30)
                            # speed closes in a sample; 1 (all of it) is above any Pioneer's T0/theta1
                            # (0.19-0.73), so the first commands are gentle and the rollout across the
                            # delay never overshoots the command; the fit brings it down within seconds
-  rls_forgetting: 0.98     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10 = 0.82; follows load changes
+  rls_forgetting: 0.99     # mu in [0.5, 1]: weight of a sample 1 s old is mu^10 = 0.90, 10 s old 0.37; a load
+                           # step is taken by the change detector below
   rls_initial_covariance: 27.0 # P(0) = p0 I [-]
   rls_max_trace: 1100.0    # cap on trace(P) [-], >= 6 p0: no covariance windup while nothing excites
   rls_change_threshold: [4.0, 4.0] # [-], 0 (off) or >= 1: an a priori error above this many times its

@@ -232,7 +232,7 @@ TEST(ClosedLoop, CornerPreviewLeavesSmoothPathsAloneAndEasesCorners) {
 // on robots that do not change: the shipped scenarios without a load
 // change, noise, slip, a delay and firmware limits included. It fires on a
 // handful of samples at most: the noise-free nominal pentagon's corners
-// (5 of 1500), one of the pentagon with odometry noise, the first seconds
+// (4 of 1500), one of the pentagon with odometry noise, the first seconds
 // of an untold limit (2). Both channels are judged (the default).
 TEST(ClosedLoop, NoModelChangeIsSeenOnARobotThatDoesNotChange) {
   for (const char* name : {"pentagon_nominal", "circle", "lemniscate", "pentagon_odometry_noise",

@@ -12,7 +12,7 @@
 /* Tuned on the scenario matrix (bench/tracking), see config/nasmc.yaml. */
 #define ROBUST_GAIN 0.1
 #define RBF_F_WIDTH 3.0
-#define RLS_FORGETTING 0.98
+#define RLS_FORGETTING 0.99
 #define RLS_P0 27.0
 #define RLS_MAX_TRACE 1100.0
 #define LEAKAGE 1e-5
