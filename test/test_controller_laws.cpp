@@ -402,9 +402,8 @@ TEST(ControllerStep, LeastSquaresCovarianceStaysCappedWithoutExcitation) {
 }
 
 // The change detector through a load change (x2.5 at 20 s): with the
-// delay in effect (2, fixed) above rls_change_max_delay it stays off,
-// since there a corner's prediction error is the rollout's; at or below it
-// it widens P; with the threshold at 0 never.
+// delay in effect (2, fixed) above rls_change_max_delay it stays off; at
+// or below it (2, the default) it widens P; with the threshold at 0 never.
 TEST(ControllerStep, ModelChangeWaitsForADelayItMayTrust) {
   auto widened_samples = [](double max_delay, double threshold) {
     nasmc_settings s = default_settings(NASMC_NASMC);

@@ -138,7 +138,7 @@ static void default_adaptation(nasmc_settings *s)
     s->rls_change_threshold[0] = 4.0;
     s->rls_change_threshold[1] = 4.0;
     s->rls_change_covariance = 0.3;
-    s->rls_change_max_delay = 1.0;
+    s->rls_change_max_delay = 2.0;
     s->leakage = LEAKAGE;
     s->weight_init_std = 0.01;
     s->seed = 1;
