@@ -108,8 +108,8 @@ adaptation:                # (17)-(19), (28)-(30)
                            # running spread (a load step) widens P along the regressor, so the fit's
                            # prediction error is back at its level 2 s after it, not 24 s (seed 1 case
                            # 234), and puts g_hat's own variance back to at least p0, so the next corners
-                           # teach the new g_hat (seed 1 case 56: within 5 % in 9 s, not 25 %
-                           # 25 s on); status model_changed
+                           # teach the new g_hat (seed 1 case 56: within 5 % of the robot's 10 s after
+                           # the step, 32-58 % without); status model_changed
   rls_change_covariance: 0.3 # q^T P q after that widening [-]: the sample moves the fit 0.3/(mu + 0.3)
                            # of the way
   rls_change_max_delay: 2  # [samples]: no widening while the delay in effect is longer: at 3 and 4 the
