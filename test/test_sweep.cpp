@@ -509,8 +509,8 @@ TEST(SweepFirmware, HeavyRobotsAreNotBrakedHardAtSharpTurns) {
 // 20.7 mm/s RMS in the 2 s after the step, 10.5 in the next 2 s, 2.5-4.1
 // before it) while smc and the PID keep their gains. The change detector
 // (adaptation.rls_change_threshold) widens P on the jump (11.5, then
-// 3.7): RMS 0.59-0.80 and the peak after the settle time 0.48-0.73 of the
-// detector off.
+// 3.7 in its first form, linear only): RMS 0.60-0.80 and the peak after
+// the settle time 0.49-0.74 of the detector off (both channels off).
 TEST(SweepAdaptation, ALoadStepIsFollowedWithinSamples) {
   const std::array<std::array<int, 2>, 4> cases = {{{1, 234}, {3, 285}, {1, 77}, {4, 178}}};
   double log_ratio = 0.0;
