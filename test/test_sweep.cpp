@@ -21,31 +21,30 @@ namespace {
 using nasmc::SweepClass;
 using nasmc::SweepMode;
 
-// Not the reporting seeds of bench/results/sweep.md (1 and 2) nor a
-// tuning seed: cases the controller was not tuned on.
+// Seed 7919 is neither a tuning seed of the sweep (1, 3, 4) nor one of
+// its report seeds (9, 8, 7, 6, 5, 2): cases the controller was not tuned on.
 constexpr std::uint64_t kTestSeed = 7919;
 constexpr int kCasesPerClass = 2;
 constexpr int kClasses = static_cast<int>(SweepClass::kCount);
 
 // RMS position error after settle [m] the NA-SMC must stay below on each
 // test case, told / not told about the firmware: the first
-// kCasesPerClass cases of each class of kTestSeed. Provisional: 3x what
-// the controller in the tree on 2026-12-16 measured (in the comments:
-// told / not told), to be set again once the firmware handling is tuned.
+// kCasesPerClass cases of each class of kTestSeed.
 struct CaseBound {
   int index;
   double told, not_told;  // [m]
 };
 constexpr CaseBound kRmsBounds[] = {
-    // about 1.5x the RMS measured with the defaults tuned on seed 1 (told / not told)
-    {0, 0.064, 0.065},    // polygon     42.8 / 44.9 mm
-    {4, 0.054, 0.052},    // polygon     35.7 / 35.6 mm
-    {1, 0.0020, 0.0020},  // circle      1.3 / 1.3 mm
-    {5, 0.0027, 0.0026},  // circle      1.8 / 1.7 mm
-    {2, 0.0060, 0.0057},  // lemniscate  4.0 / 3.7 mm
-    {6, 0.0074, 0.0059},  // lemniscate  4.9 / 4.2 mm
-    {3, 0.692, 0.641},    // waypoints   459.7 / 439.0 mm (turns out of reach at its limits)
-    {7, 0.120, 0.116},    // waypoints   80.3 / 77.3 mm
+    // 1.5x the RMS measured with the defaults at 8d8e06e (told / not told),
+    // the same in the Release and the sanitized builds
+    {0, 0.0233, 0.0270},  // polygon     15.5 / 18.0 mm
+    {4, 0.0333, 0.0356},  // polygon     22.2 / 23.7 mm
+    {1, 0.0018, 0.0017},  // circle      1.2 / 1.1 mm
+    {5, 0.0026, 0.0026},  // circle      1.7 / 1.7 mm
+    {2, 0.0057, 0.0065},  // lemniscate  3.8 / 4.3 mm
+    {6, 0.0051, 0.0041},  // lemniscate  3.4 / 2.7 mm
+    {3, 0.444, 0.507},    // waypoints   296.0 / 338.3 mm (turns out of reach at its limits)
+    {7, 0.054, 0.040},    // waypoints   36.0 / 26.4 mm
 };
 
 std::string write_temp(const std::string& text) {
