@@ -554,11 +554,11 @@ class GainProbe : public nasmc::StepObserver {
 // Told, polygons whose robot's inertia rises x1.2-2.5 mid-run, at most
 // one sample of delay: the corners teach g_hat, but with its entry of P
 // shrunk by the corners before the step they taught it slowly (seed 1
-// case 56, a square, T0/theta1 0.50 -> 0.24: g_hat_linear 0.48 -> 0.34 in
-// 24 s). The change detector puts that entry back to p0: 10 s after the
-// step both channels' g_hat are within 15 % of the robot's T0/theta
-// (measured 0-5 %; detector off 27-58 % on the worse channel), and the
-// RMS after the step falls.
+// case 56, a square, T0/theta1 0.50 -> 0.24: g_hat_linear 0.48 -> 0.32 in
+// 24 s with the detector off). The change detector puts that entry back
+// to p0: 10 s after the step both channels' g_hat are within 15 % of the
+// robot's T0/theta (measured 0-4 %; detector off 27-58 % on the worse
+// channel), and the RMS after the step falls.
 TEST(SweepAdaptation, AfterALoadStepGHatFindsTheNewRobot) {
   const std::array<std::array<int, 2>, 4> cases = {{{1, 56}, {1, 196}, {1, 264}, {1, 20}}};
   for (const auto& sc : cases) {

@@ -9,7 +9,8 @@
 
 #include "internal.h"
 
-/* Tuned on the scenario matrix (bench/tracking), see config/nasmc.yaml. */
+/* Tuned on the scenario matrix (bench/tracking), see config/nasmc.yaml;
+ * RLS_FORGETTING on the sweep's seeds 1, 3, 4 (bench/sweep). */
 #define ROBUST_GAIN 0.1
 #define RBF_F_WIDTH 3.0
 #define RLS_FORGETTING 0.99
@@ -133,8 +134,8 @@ static void default_adaptation(nasmc_settings *s)
     s->rls_forgetting = RLS_FORGETTING;
     s->rls_initial_covariance = RLS_P0;
     s->rls_max_trace = RLS_MAX_TRACE;
-    /* linear only: the angular regressor is excited at turns, where the
-     * error is mostly the corner's */
+    /* both channels; the angular spread's floor keeps a turn's model
+     * error from looking like a change (NASMC_RLS_CHANGE_ERROR_FLOOR_ANGULAR) */
     s->rls_change_threshold[0] = 4.0;
     s->rls_change_threshold[1] = 4.0;
     s->rls_change_covariance = 0.3;
