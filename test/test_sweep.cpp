@@ -613,6 +613,31 @@ TEST(SweepFirmware, AnUntoldLimitIsFoundAtTheEndsOfRamps) {
               0.2 * c.scenario.plant.max_accel[0]);
 }
 
+// Not told, every controller estimates the delay from its own commands.
+// A peer's commands are smooth between corners, where neighbouring delays
+// explain the speeds almost alike: when the estimate had to beat the one
+// in effect by the margin at the end of a 3 s run, the smc, the pid, the
+// kinematic law and the oracle ended at 2 on seed 1 case 0 (a 2.51 m
+// pentagon at 0.47 m/s, delay 3; smc 423 mm, oracle 379) and the first
+// three on case 99 (waypoints, delay 3). The margin now has to hold once
+// in the run, and the estimate goes up straight to the best candidate.
+TEST(SweepFirmware, EveryControllerFindsTheDelayAtCorners) {
+  for (int index : {0, 99}) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(1, index);
+    const nasmc::Scenario scenario = nasmc::sweep_scenario(c, SweepMode::kNotTold);
+    SCOPED_TRACE(c.summary);
+    for (nasmc_controller_type type :
+         {NASMC_NASMC, NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE, NASMC_ORACLE}) {
+      const nasmc::SweepRun r = nasmc::run_sweep(scenario, type);
+      std::printf("[ measured ] seed 1 case %d %s: delay %d (robot %d), rms %.1f mm\n", index,
+                  nasmc_controller_type_name(type), r.final_delay_steps,
+                  c.scenario.plant.delay_steps, 1e3 * r.metrics.rms_position_error_after_settle_m);
+      EXPECT_EQ(r.final_delay_steps, c.scenario.plant.delay_steps)
+          << nasmc_controller_type_name(type);
+    }
+  }
+}
+
 // Not told, a loaded robot too sluggish for either shape of a ramp to show
 // in its speeds: seed 1 case 152, a 1.14 m pentagon at 0.385 m/s on a
 // Pioneer 3DX without laser at 2.18 times its inertia, firmware at

@@ -302,6 +302,7 @@ typedef struct {
     double cand_cov[NASMC_MAX_DELAY_STEPS + 1][2];   /* its variance */
     double cand_residual[NASMC_MAX_DELAY_STEPS + 1]; /* a priori errors^2 */
     int delay_candidate, candidate_count;            /* the latest best, samples it kept its side */
+    int delay_margin_seen; /* in that run the best beat the delay in effect by the margin */
     /* the same lag model at the delay in effect under each candidate
      * limit, with an offset and x's own gain (theta4 != 1, a speed bias):
      * a slow robot and a low limit both lag a ramp, but only the right

@@ -528,7 +528,7 @@ static void estimate_delay(nasmc_controller *c)
     }
     /* confirmed by direction, not by candidate: two neighbours that both
      * beat the delay in effect (3 and 4 when it is 1) take turns as the
-     * best, and the estimate moves one step at a time anyway */
+     * best */
     if ((best > fw->delay) == (fw->delay_candidate > fw->delay) && fw->candidate_count > 0) {
         fw->candidate_count++;
         fw->delay_candidate = best;
@@ -536,11 +536,19 @@ static void estimate_delay(nasmc_controller *c)
         fw->delay_candidate = best;
         fw->candidate_count = 1;
     }
-    if (fw->candidate_count >= DELAY_CONFIRM &&
-        fw->cand_residual[best] * DELAY_MARGIN < fw->cand_residual[fw->delay]) {
-        /* one sample at a time: a misjudged transient costs one step of
-         * prediction, and a real change is followed within seconds */
-        const int d = fw->delay + (best > fw->delay ? 1 : -1);
+    /* The margin needs to hold once in the run, not at its end: the start
+     * and the corners tell the candidates apart, the straights and arcs
+     * between them hardly, where a smooth command (the peers') makes
+     * neighbouring delays look alike. */
+    if (fw->candidate_count == 1) fw->delay_margin_seen = 0;
+    if (fw->cand_residual[best] * DELAY_MARGIN < fw->cand_residual[fw->delay])
+        fw->delay_margin_seen = 1;
+    if (fw->candidate_count >= DELAY_CONFIRM && fw->delay_margin_seen) {
+        /* Up straight to the best: predicting too far costs less than too
+         * short. Down one sample at a time: a misjudged transient costs one
+         * step of prediction, and a real change is followed within seconds
+         * (straight down, seed 1 case 158 went from 3 to 0 at a corner). */
+        const int d = best > fw->delay ? best : fw->delay - 1;
         fw->delay = d;
         best = d;
         fw->candidate_count = 0;
