@@ -638,6 +638,28 @@ TEST(SweepFirmware, EveryControllerFindsTheDelayAtCorners) {
   }
 }
 
+// The adaptive peer predicts across the delay with its estimate theta_hat,
+// and the discrete model (2) of that estimate is stable only while
+// th4 T0 / th1 < 2 (th6, th2 alike). Its time constants had a floor of
+// 0.01 s alone: on seed 3 case 76 (not told, blended; a square at 0.3 m/s,
+// delay 3) th2 went there, the prediction ran to the speed clamp and the
+// robot 45 m off the path; seed 11 case 205 (not told, a circle, delay 3)
+// 16.6 m. With th1 >= th4 T0 and th2 >= th6 T0: 232 and 239 mm.
+TEST(SweepPeers, TheAdaptivePeersModelStaysStable) {
+  const struct {
+    int seed, index;
+    SweepMode mode;
+  } cases[] = {{3, 76, SweepMode::kNotToldBlended}, {11, 205, SweepMode::kNotTold}};
+  for (const auto& k : cases) {
+    const nasmc::SweepCase c = nasmc::draw_sweep_case(k.seed, k.index);
+    const nasmc::SweepRun r = nasmc::run_sweep(nasmc::sweep_scenario(c, k.mode), NASMC_ADAPTIVE);
+    std::printf("[ measured ] seed %d case %d adaptive: rms %.1f mm\n", k.seed, k.index,
+                1e3 * r.metrics.rms_position_error_after_settle_m);
+    SCOPED_TRACE(c.summary);
+    EXPECT_LT(r.metrics.rms_position_error_after_settle_m, 0.5);
+  }
+}
+
 // Not told, a loaded robot too sluggish for either shape of a ramp to show
 // in its speeds: seed 1 case 152, a 1.14 m pentagon at 0.385 m/s on a
 // Pioneer 3DX without laser at 2.18 times its inertia, firmware at

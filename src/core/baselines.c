@@ -114,12 +114,19 @@ static void after_limit_adaptive(nasmc_controller *c, const nasmc_step_context *
         const double grad = g[0][j] * -ctx->e[0] + g[1][j] * -ctx->e[1];
         th[j] += s->t0 * s->adaptive_gamma[j] * (grad - s->adaptive_leak[j] * th[j]);
     }
-    /* th1, th2 are time constants: they must stay positive. An estimate
-     * that overflowed starts again from the prior. */
+    /* An estimate that overflowed starts again from the prior. th1, th2
+     * are time constants and th4, th6 the inverse static gains (about 1 on
+     * every Pioneer): the discrete model (2) that predicts across the
+     * delay is stable while th4 T0 / th1 < 2 (th6, th2 alike), and th1 >=
+     * th4 T0 keeps it there without ringing. With th2 down to 0.01 s the
+     * prediction ran to the speed clamp and the robot off the path (seed
+     * 3 case 76 not told blended: 45 m). */
     for (j = 0; j < 6; ++j)
         if (!isfinite(th[j])) th[j] = s->adaptive_theta_init.theta[j];
-    if (!(th[0] >= 0.01)) th[0] = 0.01;
-    if (!(th[1] >= 0.01)) th[1] = 0.01;
+    if (!(th[3] >= 0.0)) th[3] = 0.0;
+    if (!(th[5] >= 0.0)) th[5] = 0.0;
+    th[0] = fmax(th[0], fmax(th[3] * s->t0, 0.01));
+    th[1] = fmax(th[1], fmax(th[5] * s->t0, 0.01));
 }
 
 /* x_ref sent to the robot as it is. */
