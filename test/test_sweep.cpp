@@ -21,8 +21,9 @@ namespace {
 using nasmc::SweepClass;
 using nasmc::SweepMode;
 
-// Seed 7919 is neither a tuning seed of the sweep (1, 3, 4) nor one of
-// its report seeds (9, 8, 7, 6, 5, 2): cases the controller was not tuned on.
+// Seed 7919 is neither a tuning seed of the sweep (1, 3, 4, 11, 12, 13)
+// nor one of its report seeds (10, 9, 8, 7, 6, 5, 2): cases the controller
+// was not tuned on.
 constexpr std::uint64_t kTestSeed = 7919;
 constexpr int kCasesPerClass = 2;
 constexpr int kClasses = static_cast<int>(SweepClass::kCount);
@@ -36,7 +37,8 @@ struct CaseBound {
 };
 constexpr CaseBound kRmsBounds[] = {
     // 1.5x the RMS measured with the defaults at 8d8e06e (told / not told),
-    // the same in the Release and the sanitized builds
+    // the same in the Release and the sanitized builds; since the delay
+    // estimate of aa89fa1 case 3 not told measures 327.6 mm
     {0, 0.0233, 0.0270},  // polygon     15.5 / 18.0 mm
     {4, 0.0333, 0.0356},  // polygon     22.2 / 23.7 mm
     {1, 0.0018, 0.0017},  // circle      1.2 / 1.1 mm

@@ -535,12 +535,12 @@ static void estimate_delay(nasmc_controller *c)
     } else {
         fw->delay_candidate = best;
         fw->candidate_count = 1;
+        fw->delay_margin_seen = 0;
     }
     /* The margin needs to hold once in the run, not at its end: the start
      * and the corners tell the candidates apart, the straights and arcs
      * between them hardly, where a smooth command (the peers') makes
      * neighbouring delays look alike. */
-    if (fw->candidate_count == 1) fw->delay_margin_seen = 0;
     if (fw->cand_residual[best] * DELAY_MARGIN < fw->cand_residual[fw->delay])
         fw->delay_margin_seen = 1;
     if (fw->candidate_count >= DELAY_CONFIRM && fw->delay_margin_seen) {
