@@ -32,9 +32,10 @@ limits:                    # applied to x_ref and to the command u
                            # the tighter of this, the URDF's and the driver's (RosAria trans_accel ...)
   detect: true             # lower the limit in effect when the robot is seen accelerating more
                            # slowly than this (a firmware limit nobody told the controller)
-  detect_floor: [0.25, 1.5] # [m/s^2, rad/s^2]: never below this (nor 0.3 max_accel): a heavily
-                           # loaded, sluggish robot can look like a low firmware limit, and no
-                           # Pioneer firmware setting in use is below 0.3 m/s^2 and 100 deg/s^2
+  detect_floor: [0.15, 1.5] # [m/s^2, rad/s^2]: never below this (nor 0.185 max_accel; a lag run
+                           # alone not below 0.3 max_accel): a heavily loaded, sluggish robot can
+                           # look like a low firmware limit. Pioneer firmware is commonly at
+                           # 0.3 m/s^2 and 100 deg/s^2; 0.2 m/s^2 is found
 
 delay_steps: auto          # command delay of the robot [samples]: auto (estimated online from the lag
                            # between commands and measured speeds) or a whole number 0..4

@@ -123,6 +123,40 @@ TEST(LimitDetector, FindsAFirmwareLimitItWasNotTold) {
   }
 }
 
+// Below the old floor of 0.3 max_accel: the firmware at 0.2 m/s^2, the
+// controller at 1.0. Within 60 s the limit in effect is within 20 % of
+// the robot's, g_hat never falls onto g_min (its start transient takes it
+// to 0.077-0.087 on these robots, g_min is 0.05), and the tracking from
+// 60 s to 210 s is within 1.3x of the run told the limit.
+TEST(LimitDetector, FindsAFirmwareLimitOfAFifthOfItsOwn) {
+  for (int id = 0; id < NASMC_ROBOT_COUNT; ++id) {
+    const nasmc_robot_id rid = static_cast<nasmc_robot_id>(id);
+    nasmc_plant_settings ps = robot(rid, 0.2, 5.0, 1);
+    ps.initial_pose[0] = -0.4;
+    const nasmc_settings s = controller_defaults();
+    ClosedLoop run(s, ps, pentagon(0.3));
+    nasmc_settings told_settings = controller_defaults();
+    told_settings.max_accel[0] = 0.2;
+    ClosedLoop told(told_settings, ps, pentagon(0.3));
+    double g_lowest = 1e9;
+    long found = -1;
+    run.steps(600, [&](long k, const nasmc_output& out) {
+      g_lowest = std::fmin(g_lowest, run.ctl.state.w_g[0]);
+      if (found < 0 && std::fabs(out.accel_limit[0] - 0.2) <= 0.2 * 0.2) found = k;
+    });
+    const double rms = run.rms_error(1500, 600);
+    const double rms_told = told.rms_error(2100, 600);
+    std::printf(
+        "[ measured ] %s: limit within 20 %% of 0.2 m/s^2 at step %ld, lowest g_hat %.3f, rms "
+        "%.1f mm (told %.1f)\n",
+        nasmc_robot_name(rid), found, g_lowest, 1e3 * rms, 1e3 * rms_told);
+    EXPECT_GE(found, 0) << nasmc_robot_name(rid);
+    EXPECT_NEAR(run.ctl.state.fw.accel_limit[0], 0.2, 0.2 * 0.2) << nasmc_robot_name(rid);
+    EXPECT_GT(g_lowest, 1.3 * s.g_min) << nasmc_robot_name(rid);
+    EXPECT_LT(rms, 1.3 * rms_told) << nasmc_robot_name(rid);
+  }
+}
+
 // The slow pentagon of pentagon_load_firmware.yaml from its start 0.2 m
 // behind, on the two robots whose start shows it: the controller's command
 // settles while the robot, at 0.3 m/s^2, is still ramping towards it, too

@@ -684,7 +684,7 @@ TEST(SweepFirmware, AnUntoldLimitIsFoundOnALoadedRobotFromItsRamps) {
   SCOPED_TRACE(c.summary);
   // the candidates are 0.3^(1/5) = 0.786 apart: 0.617 is the nearest, and
   // one more step down (0.485, measured) still follows the firmware
-  const double step = std::pow(0.3, 1.0 / (NASMC_LIMIT_CANDIDATES - 1));
+  const double step = std::pow(0.3, 1.0 / 5.0);
   EXPECT_LT(not_told.final_accel_limit[0], c.scenario.plant.max_accel[0]);
   EXPECT_GE(not_told.final_accel_limit[0], step * step * c.scenario.plant.max_accel[0]);
   EXPECT_LT(not_told.metrics.rms_position_error_after_settle_m,

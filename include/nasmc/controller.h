@@ -165,7 +165,7 @@ typedef struct {
                                robot is seen accelerating more slowly */
     double detect_floor[2]; /* the detector never lowers the limit in
                                effect below this [m/s^2, rad/s^2] (nor
-                               below 0.3 max_accel) */
+                               below 0.185 max_accel) */
 
     /* Reference governor: the caller advances the reference's clock by
      * out.reference_rate T0 per sample. */
@@ -267,8 +267,9 @@ typedef struct {
 /* Samples over which the limit detector averages accelerations. */
 #define NASMC_DETECT_WINDOW 5
 /* Candidate limits the detector weighs against each other: max_accel
- * times 0.3^(m / (N - 1)), m = 0..N-1, floored like the detector. */
-#define NASMC_LIMIT_CANDIDATES 6
+ * times 0.3^(m / 5), m = 0..N-1 (down to 0.185 max_accel), floored like
+ * the detector. */
+#define NASMC_LIMIT_CANDIDATES 8
 
 /* The core's model of the robot's firmware between the command it sends
  * and the speed the wheels are driven to, and what it has learned of it:
@@ -307,7 +308,7 @@ typedef struct {
      * limit, with an offset and x's own gain (theta4 != 1, a speed bias):
      * a slow robot and a low limit both lag a ramp, but only the right
      * limit explains the shape of the lag */
-    double limit_grid[NASMC_LIMIT_CANDIDATES][2]; /* max_accel 0.3^(m/(N-1)), unfloored */
+    double limit_grid[NASMC_LIMIT_CANDIDATES][2]; /* max_accel 0.3^(m/5), unfloored */
     double limit_applied[NASMC_LIMIT_CANDIDATES][2];
     double limit_fit[NASMC_LIMIT_CANDIDATES][2][3]; /* dx = a0 v + a1 x + a2 */
     double limit_cov[NASMC_LIMIT_CANDIDATES][2][3][3];

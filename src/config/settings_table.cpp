@@ -62,7 +62,7 @@ std::vector<Entry> loop_entries() {
                         "lower max_accel in effect when the robot is seen slower"},
             Kind::Flag, [](nasmc_settings* s) -> void* { return &s->detect_limits; }},
       real("limits.detect_floor", 2, "m/s^2, rad/s^2",
-           "the detector never lowers the limit below this (nor 0.3 max_accel)",
+           "the detector never lowers the limit below this (nor 0.185 max_accel)",
            [](nasmc_settings* s) { return s->detect_floor; }),
       Entry{SettingInfo{"delay_steps", 1, "samples", "command delay: auto (-1, estimated) or 0..4"},
             Kind::Delay, [](nasmc_settings* s) -> void* { return &s->delay_steps; }},

@@ -32,8 +32,16 @@
  * lower the limit. */
 #define CLOSING_HITS 2
 #define CLOSING_MEMORY 20
-/* The limit in effect never drops below this share of max_accel. */
-#define DETECT_FLOOR 0.3
+/* Neighbouring candidate limits are this factor apart; the lowest,
+ * LIMIT_GRID_RATIO^(NASMC_LIMIT_CANDIDATES - 1) = 0.185, is also the
+ * share of max_accel the limit in effect never drops below. */
+#define LIMIT_GRID_RATIO 0.7860030855966228 /* 0.3^(1/5) */
+#define DETECT_FLOOR 0.1853402551702236
+/* While a longer delay explains the robot better, a lag run does not take
+ * the limit below this share of max_accel: the run's ramp then includes
+ * the robot's dead time (seed 12 case 14 not told: 0.186 m/s^2 at 1.0 s
+ * for a firmware of 0.308, then 106 mm against 8). */
+#define LAG_RUN_FLOOR 0.3
 /* Samples of pushing at the limit with the robot keeping up before the
  * limit in effect is raised by DETECT_RAISE. */
 #define KEEPUP_RUN 5
@@ -120,16 +128,15 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
     place_candidates(c);
 }
 
-/* Candidate m's limit before the floor: max_accel times 0.3^(m / (N - 1)).
- * Placed at a reset and on new limits, so the step needs no pow. */
+/* Candidate m's limit before the floor: max_accel LIMIT_GRID_RATIO^m. */
 static void place_candidates(nasmc_controller *c)
 {
     nasmc_firmware_state *fw = &c->state.fw;
-    const double ratio = pow(DETECT_FLOOR, 1.0 / (NASMC_LIMIT_CANDIDATES - 1));
     int i, m;
     for (i = 0; i < 2; ++i) {
         double grid = c->settings.max_accel[i];
-        for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m, grid *= ratio) fw->limit_grid[m][i] = grid;
+        for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m, grid *= LIMIT_GRID_RATIO)
+            fw->limit_grid[m][i] = grid;
     }
 }
 
@@ -378,7 +385,9 @@ static void detect_limits(nasmc_controller *c)
             if (fw->mismatch_run[i] == 0 || fabs(a_meas) > fw->run_peak[i])
                 fw->run_peak[i] = fabs(a_meas);
             if (++fw->mismatch_run[i] >= DETECT_RUN)
-                lower_limit(c, i, DETECT_MARGIN * fw->run_peak[i]);
+                lower_limit(c, i,
+                            fmax(DETECT_MARGIN * fw->run_peak[i],
+                                 delay_not_short(c) ? 0.0 : LAG_RUN_FLOOR * s->max_accel[i]));
         } else {
             fw->mismatch_run[i] = 0;
         }

@@ -78,7 +78,7 @@ static void default_loop(nasmc_settings *s)
     s->max_accel[1] = 5.0;
     s->delay_steps = NASMC_DELAY_AUTO;
     s->detect_limits = 1;
-    s->detect_floor[0] = 0.25;
+    s->detect_floor[0] = 0.15;
     s->detect_floor[1] = 1.5;
     s->governor_enabled = 0;
     s->governor_min_rate = GOVERNOR_MIN_RATE;
