@@ -6,6 +6,12 @@
 
 controller: nasmc          # nasmc | smc | pid | kinematic | oracle | adaptive
 sample_time: 0.1           # T0 [s], (1)-(2); Pioneer packets come at 10 Hz
+design_sample_time: 0.1    # [s]: the sample time that kinematic.gain, .saturation, .design_gain,
+                           # sliding.far_g_floor and projection.g_min are for (each a share of an
+                           # error or a gap per sample, as g = T0/theta1 is). At another sample_time
+                           # the core uses them times sample_time / design_sample_time (the gain at
+                           # most 1): the same rates in 1/s and m/s. Set it to sample_time to take
+                           # them as written
 control_point_offset: 0.2  # a [m], control point ahead of the wheel axle, (1)
 
 kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)

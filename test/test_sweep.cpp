@@ -692,3 +692,47 @@ TEST(SweepFirmware, AnUntoldLimitIsFoundOnALoadedRobotFromItsRamps) {
 }
 
 }  // namespace
+
+namespace {
+
+// The per-sample settings (kinematic gain, saturation, design_gain,
+// far_g_floor, g_min) are for design_sample_time; at another sample time
+// the core scales them. Seed 1 case 78 (a slow figure eight on the
+// Pioneer 3DX without laser, loaded x1.84 at 39 s: g = T0/theta1 = 0.051
+// at 50 ms, about the g_min of 100 ms) and case 99 (waypoints with pauses,
+// 3 samples of delay), at 50 ms and 200 ms: the NA-SMC within 1.5x of its
+// run at 100 ms and of the best peer. Unscaled, at 50 ms: 174-432 mm.
+TEST(SweepSampleTime, PerSampleSettingsFollowTheSampleTime) {
+  for (int index : {78, 99}) {
+    for (SweepMode mode : {SweepMode::kTold, SweepMode::kNotTold}) {
+      const nasmc::SweepCase c = nasmc::draw_sweep_case(1, index);
+      const nasmc::Scenario base = nasmc::sweep_scenario(c, mode);
+      const double at_100ms =
+          nasmc::run_sweep(base, NASMC_NASMC).metrics.rms_position_error_after_settle_m;
+      for (double t0 : {0.05, 0.2}) {
+        nasmc::Scenario sc = base;
+        sc.sample_time = sc.plant.t0 = t0;
+        const double rms =
+            nasmc::run_sweep(sc, NASMC_NASMC).metrics.rms_position_error_after_settle_m;
+        double best_peer = 1e9;
+        for (auto peer : {NASMC_SMC, NASMC_PID, NASMC_KINEMATIC, NASMC_ADAPTIVE})
+          best_peer = std::fmin(
+              best_peer, nasmc::run_sweep(sc, peer).metrics.rms_position_error_after_settle_m);
+        nasmc_settings unscaled = nasmc::settings_for_scenario(sc, "", NASMC_NASMC);
+        unscaled.design_sample_time = t0;
+        const double rms_unscaled =
+            nasmc::run_sweep(sc, unscaled).metrics.rms_position_error_after_settle_m;
+        std::printf(
+            "[ measured ] seed 1 case %d %s at T0 = %.2f s: NA-SMC %.1f mm (%.1f at 0.1 s, %.1f "
+            "with the settings unscaled), best peer %.1f\n",
+            index, mode == SweepMode::kTold ? "told" : "not told", t0, 1e3 * rms, 1e3 * at_100ms,
+            1e3 * rms_unscaled, 1e3 * best_peer);
+        SCOPED_TRACE(c.summary);
+        EXPECT_LT(rms, 1.5 * at_100ms) << t0;
+        EXPECT_LT(rms, 1.5 * best_peer) << t0;
+      }
+    }
+  }
+}
+
+}  // namespace

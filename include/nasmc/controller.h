@@ -132,7 +132,13 @@ typedef struct {
 
 typedef struct {
     nasmc_controller_type type;
-    double t0;                        /* T0 [s] */
+    double t0; /* T0 [s] */
+    /* The sample time that the per-sample settings are for: kinematic
+     * gain, saturation and design_gain, far_g_floor and g_min (all shares
+     * of an error or a gap per sample, as g = T0/theta1 is). At another
+     * t0 the core uses them times t0 / design_sample_time, the kinematic
+     * gain at most 1: the same rates in 1/s and m/s. [s] */
+    double design_sample_time;
     double a;                         /* control point offset [m] */
     nasmc_kinematic_params kinematic; /* t0 and a are copied in by init */
     /* Accelerations the kinematic gains are meant for: below them (the
@@ -479,6 +485,9 @@ void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[
  * the STATUS_ constants of the message and the telemetry spell it in
  * upper case; NULL beyond NASMC_STATUS_BIT_COUNT. */
 const char *nasmc_status_bit_name(int bit);
+
+/* g_min as the core applies it: g_min t0 / design_sample_time. */
+double nasmc_settings_g_min(const nasmc_settings *s);
 
 /** @brief The controller's name ("nasmc", "smc", ...): the one list of
  * names, which YAML files, topics and telemetry use; "unknown" beyond. */

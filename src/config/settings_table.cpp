@@ -38,6 +38,9 @@ const char kThetaUnits[] = "s, s, s m/rad^2, -, s/m, -";
 std::vector<Entry> loop_entries() {
   return {
       real("sample_time", 1, "s", "T0 of eqs. (1)-(2)", [](nasmc_settings* s) { return &s->t0; }),
+      real("design_sample_time", 1, "s",
+           "the sample time of the per-sample settings; at another the core scales them",
+           [](nasmc_settings* s) { return &s->design_sample_time; }),
       real("control_point_offset", 1, "m", "a: control point ahead of the axle",
            [](nasmc_settings* s) { return &s->a; }),
       real("kinematic.gain", 2, "-", "k_x, k_y of (3), per sample, (0, 1]",

@@ -152,7 +152,7 @@ static void keep_weights_in_bounds(nasmc_controller *c)
     for (i = 0; i < 2; ++i) {
         nasmc_project_ball(st->w_f[i], NASMC_NEURONS, s->bound_f);
         nasmc_project_ball(st->w_delta[i], NASMC_NEURONS, s->bound_delta);
-        st->w_g[i] = nasmc_clamp(st->w_g[i], s->g_min, s->g_max);
+        st->w_g[i] = nasmc_clamp(st->w_g[i], nasmc_settings_g_min(s), s->g_max);
     }
 }
 
@@ -230,11 +230,11 @@ nasmc_error nasmc_controller_set_weights(nasmc_controller *c, int neurons, const
         return nasmc_fail(info, "weights for %d neurons, the controller has %d", neurons,
                           NASMC_NEURONS);
     for (i = 0; i < 2; ++i)
-        if (!(w_g[i] >= s->g_min && w_g[i] <= s->g_max))
+        if (!(w_g[i] >= nasmc_settings_g_min(s) && w_g[i] <= s->g_max))
             return nasmc_fail(info,
                               "g_hat outside [g_min, g_max] of the settings "
                               "(g_hat[%d] = %g, range [%g, %g])",
-                              i, w_g[i], s->g_min, s->g_max);
+                              i, w_g[i], nasmc_settings_g_min(s), s->g_max);
     /* Weights trained under a larger bound lie outside this controller's
      * chi_W: they are another configuration's, not these. */
     err = check_weight_rows(w_f, s->bound_f, "W_f", info);
@@ -394,8 +394,13 @@ static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, con
 {
     const nasmc_settings *s = &c->settings;
     nasmc_kinematic_params kin = s->kinematic;
+    const double per_sample = nasmc_per_sample(s);
     double ratio = 1.0, g[2];
     int i;
+    for (i = 0; i < 2; ++i) {
+        kin.gain[i] = fmin(1.0, kin.gain[i] * per_sample);
+        kin.saturation[i] *= per_sample;
+    }
     for (i = 0; i < 2; ++i) {
         const double r = c->state.fw.accel_limit[i] / s->kinematic_design_accel[i];
         if (r < ratio) ratio = r;
@@ -404,7 +409,7 @@ static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, con
      * slower pose loop too */
     law->speed_gain(c, g);
     for (i = 0; i < 2; ++i) {
-        const double r = g[i] / s->kinematic_design_gain;
+        const double r = g[i] / (s->kinematic_design_gain * per_sample);
         if (r < ratio) ratio = r;
     }
     if (ratio < 1.0) {

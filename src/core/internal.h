@@ -56,6 +56,13 @@ typedef struct {
     int estimates;    /* writes out.f_hat, g_hat, delta_hat itself */
 } nasmc_law;
 
+/* t0 / design_sample_time: what the per-sample settings are multiplied
+ * by at this sample time (exactly 1 at the design's). */
+static inline double nasmc_per_sample(const nasmc_settings *s)
+{
+    return s->t0 == s->design_sample_time ? 1.0 : s->t0 / s->design_sample_time;
+}
+
 /* The law of a controller type (a valid one). */
 const nasmc_law *nasmc_law_of(nasmc_controller_type type);
 

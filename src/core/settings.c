@@ -60,6 +60,7 @@ static void default_loop(nasmc_settings *s)
 {
     int i;
     s->t0 = 0.1;
+    s->design_sample_time = 0.1;
     s->a = 0.2;
     for (i = 0; i < 2; ++i) {
         s->kinematic.gain[i] = 0.15;
@@ -251,6 +252,9 @@ static nasmc_error validate_loop(const nasmc_settings *s, nasmc_error_info *info
             "controller type %d is unknown", (int)s->type);
     REQUIRE(isfinite(s->t0) && s->t0 >= 1e-4 && s->t0 <= 10.0,
             "sample_time must be in [1e-4, 10] s (got %g)", s->t0);
+    REQUIRE(isfinite(s->design_sample_time) && s->design_sample_time >= 1e-4 &&
+                s->design_sample_time <= 10.0,
+            "design_sample_time must be in [1e-4, 10] s (got %g)", s->design_sample_time);
     REQUIRE(isfinite(s->a) && s->a >= 0.01 && s->a <= 2.0,
             "control_point_offset must be in [0.01, 2] m (got %g)", s->a);
     /* Upper bounds are far beyond any robot; they keep products such as
@@ -347,10 +351,15 @@ static nasmc_error validate_adaptation(const nasmc_settings *s, nasmc_error_info
             s->g_min);
     REQUIRE(in_range(s->g_max, s->g_min, 1e3) && s->g_max > s->g_min,
             "projection.g_max must be in (g_min, 1e3] (got %g, g_min %g)", s->g_max, s->g_min);
+    REQUIRE(nasmc_settings_g_min(s) < s->g_max,
+            "projection.g_min at this sample_time (g_min sample_time / design_sample_time = %g) "
+            "must be below g_max %g",
+            nasmc_settings_g_min(s), s->g_max);
     for (i = 0; i < 2; ++i)
-        REQUIRE(in_range(s->g_init[i], s->g_min, s->g_max),
-                "adaptation.g_init[%d] must be in [g_min, g_max] = [%g, %g] (got %g)", i, s->g_min,
-                s->g_max, s->g_init[i]);
+        REQUIRE(in_range(s->g_init[i], nasmc_settings_g_min(s), s->g_max),
+                "adaptation.g_init[%d] must be in [g_min, g_max] = [%g, %g] at this sample_time "
+                "(got %g)",
+                i, nasmc_settings_g_min(s), s->g_max, s->g_init[i]);
     REQUIRE(s->f_structure == NASMC_F_INCREMENT || s->f_structure == NASMC_F_PLAIN ||
                 s->f_structure == NASMC_F_RELATIVE,
             "f_structure %d is unknown", (int)s->f_structure);
@@ -456,4 +465,9 @@ nasmc_error nasmc_settings_validate(const nasmc_settings *s, nasmc_error_info *i
     if (err == NASMC_OK) err = validate_adaptation(s, info);
     if (err == NASMC_OK) err = validate_baselines(s, info);
     return err;
+}
+
+double nasmc_settings_g_min(const nasmc_settings *s)
+{
+    return s->g_min * nasmc_per_sample(s);
 }

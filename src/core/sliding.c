@@ -226,8 +226,8 @@ static void fit_delta_and_project(nasmc_controller *c, int i, double err, nasmc_
     if (nasmc_project_ball(st->w_f[i], NASMC_NEURONS, s->bound_f) |
         nasmc_project_ball(st->w_delta[i], NASMC_NEURONS, s->bound_delta))
         out->status |= NASMC_STATUS_WEIGHTS_PROJECTED;
-    if (!(st->w_g[i] >= s->g_min && st->w_g[i] <= s->g_max)) {
-        st->w_g[i] = nasmc_clamp(st->w_g[i], s->g_min, s->g_max);
+    if (!(st->w_g[i] >= nasmc_settings_g_min(s) && st->w_g[i] <= s->g_max)) {
+        st->w_g[i] = nasmc_clamp(st->w_g[i], nasmc_settings_g_min(s), s->g_max);
         out->status |= NASMC_STATUS_G_CLAMPED;
     }
 }
@@ -336,7 +336,7 @@ static double command_gain(const nasmc_controller *c, int i, double surface, dou
 {
     const nasmc_settings *s = &c->settings;
     const double r = surface / s->far_width[i];
-    double g_floor = s->far_g_floor[i];
+    double g_floor = s->far_g_floor[i] * nasmc_per_sample(s);
     if (s->type == NASMC_NASMC && s->f_structure != NASMC_F_RELATIVE) return g;
     if (i == 0 && s->detect_limits && !nasmc_firmware_limit_judged(c, i)) return g;
     if (s->far_g_max_ratio[i] > 0.0 && g_floor > s->far_g_max_ratio[i] * g)

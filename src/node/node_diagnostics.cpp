@@ -131,11 +131,13 @@ void adaptation_status(const nasmc_controller& c, const DiagnosticThresholds& t,
   }
   std::string problems;
   const char* channel[2] = {"linear", "angular"};
+  // g_min as the core applies it at this sample time
+  const double g_min = nasmc_settings_g_min(&s);
   for (int i = 0; i < 2; ++i) {
-    const double span = s.g_max - s.g_min;
+    const double span = s.g_max - g_min;
     // g_hat starts at g_max by default and the fit lowers it: only a g_hat
     // collapsed onto g_min (a robot slower than assumed) is a warning.
-    const double margin = (st.w_g[i] - s.g_min) / span;
+    const double margin = (st.w_g[i] - g_min) / span;
     const double f_ratio = row_norm(st.w_f[i], NASMC_NEURONS) / s.bound_f;
     const double d_ratio = row_norm(st.w_delta[i], NASMC_NEURONS) / s.bound_delta;
     double trace = 0;
@@ -143,9 +145,9 @@ void adaptation_status(const nasmc_controller& c, const DiagnosticThresholds& t,
     const double cov_ratio = trace / s.rls_max_trace;
     char key[64];
     std::snprintf(key, sizeof key, "%s g_hat", channel[i]);
-    stat->addf(key, "%.4f in [%.4f, %.4f]", st.w_g[i], s.g_min, s.g_max);
+    stat->addf(key, "%.4f in [%.4f, %.4f]", st.w_g[i], g_min, s.g_max);
     std::snprintf(key, sizeof key, "%s g_hat to g_min, g_max", channel[i]);
-    stat->addf(key, "%.4f, %.4f", st.w_g[i] - s.g_min, s.g_max - st.w_g[i]);
+    stat->addf(key, "%.4f, %.4f", st.w_g[i] - g_min, s.g_max - st.w_g[i]);
     std::snprintf(key, sizeof key, "%s |W_f row| / bound", channel[i]);
     stat->addf(key, "%.3f", f_ratio);
     std::snprintf(key, sizeof key, "%s |W_delta row| / bound", channel[i]);
