@@ -225,6 +225,13 @@ void ControllerNode::log_parameters(const ParamLog& log) const {
   ROS_INFO("  limits in effect at start: %s", describe_limits(limits_in_effect_).c_str());
   ROS_INFO("  loop: ros::Timer at T0 = %.4f s on %s time", controller_.settings.t0,
            ros::Time::isSimTime() ? "simulated" : "wall");
+  const nasmc_settings& st = controller_.settings;
+  if (st.t0 != st.design_sample_time)
+    ROS_INFO(
+        "  ~sample_time %.4f s is not ~design_sample_time %.4f s: the per-sample settings "
+        "(kinematic gain, saturation and design_gain, far_g_floor, g_min) are used times %.3f "
+        "(g_min in effect %.4f)",
+        st.t0, st.design_sample_time, st.t0 / st.design_sample_time, nasmc_settings_g_min(&st));
 }
 
 void ControllerNode::advertise_and_subscribe() {
