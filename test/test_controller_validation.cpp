@@ -51,6 +51,31 @@ TEST(ControllerInit, RefusesBadSampleTime) {
   }
 }
 
+// design_sample_time is range-checked like sample_time, and g_min as it
+// is applied at the sample time (g_min t0 / design_sample_time) must stay
+// below g_max and g_init: at 2 s the default g_min 0.05 becomes 1.0.
+TEST(ControllerInit, RefusesBadDesignSampleTimeAndAScaledGMinAboveGMax) {
+  const nasmc_settings good = default_settings(NASMC_NASMC);
+  for (double td : {0.0, -0.1, kNaN, kInf, 11.0}) {
+    nasmc_settings s = good;
+    s.design_sample_time = td;
+    expect_refused(s, {"design_sample_time"}, "design_sample_time");
+  }
+  nasmc_settings s = good;
+  s.t0 = 2.0;
+  s.kinematic.t0 = 2.0;
+  s.alpha[0] = s.alpha[1] = 0.4;  // alpha T0 <= 1
+  s.lambda[0] = s.lambda[1] = 0.1;
+  s.adaptive_k[0] = s.adaptive_k[1] = 0.4;
+  expect_refused(s, {"g_min"}, "g_min at 2 s");
+  s.design_sample_time = 2.0;  // the values as written
+  nasmc_error_info info;
+  EXPECT_EQ(nasmc_settings_validate(&s, &info), NASMC_OK) << info.message;
+  EXPECT_DOUBLE_EQ(nasmc_settings_g_min(&s), s.g_min);
+  s.t0 = s.kinematic.t0 = 0.05;
+  EXPECT_DOUBLE_EQ(nasmc_settings_g_min(&s), s.g_min * 0.05 / 2.0);
+}
+
 TEST(ControllerInit, RefusesBadGains) {
   const nasmc_settings good = default_settings(NASMC_NASMC);
   nasmc_settings s = good;
