@@ -691,10 +691,6 @@ TEST(SweepFirmware, AnUntoldLimitIsFoundOnALoadedRobotFromItsRamps) {
             1.3 * told.metrics.rms_position_error_after_settle_m);
 }
 
-}  // namespace
-
-namespace {
-
 // The per-sample settings (kinematic gain, saturation, design_gain,
 // far_g_floor, g_min) are for design_sample_time; at another sample time
 // the core scales them. Seed 1 case 78 (a slow figure eight on the

@@ -32,11 +32,10 @@
  * lower the limit. */
 #define CLOSING_HITS 2
 #define CLOSING_MEMORY 20
-/* Neighbouring candidate limits are this factor apart; the lowest,
- * LIMIT_GRID_RATIO^(NASMC_LIMIT_CANDIDATES - 1) = 0.185, is also the
- * share of max_accel the limit in effect never drops below. */
+/* Neighbouring candidate limits are this factor apart; the lowest
+ * candidate, max_accel LIMIT_GRID_RATIO^(NASMC_LIMIT_CANDIDATES - 1) =
+ * 0.185 max_accel, is also the lowest limit the detector may find. */
 #define LIMIT_GRID_RATIO 0.7860030855966228 /* 0.3^(1/5) */
-#define DETECT_FLOOR 0.1853402551702236
 /* While a longer delay explains the robot better, a lag run does not take
  * the limit below this share of max_accel: the run's ramp then includes
  * the robot's dead time (seed 12 case 14 not told: 0.186 m/s^2 at 1.0 s
@@ -69,11 +68,12 @@
 #define LOWER_WARMUP 100
 #define LOWER_CONFIRM 10
 
-/* The lowest limit the detector may find: detect_floor, or DETECT_FLOOR
- * max_accel if higher, never above max_accel. */
-static double detect_floor(const nasmc_settings *s, int i)
+/* The lowest limit the detector may find: detect_floor, or the lowest
+ * candidate if higher, never above max_accel. */
+static double detect_floor(const nasmc_controller *c, int i)
 {
-    const double relative = DETECT_FLOOR * s->max_accel[i];
+    const nasmc_settings *s = &c->settings;
+    const double relative = c->state.fw.limit_grid[NASMC_LIMIT_CANDIDATES - 1][i];
     const double wanted = relative > s->detect_floor[i] ? relative : s->detect_floor[i];
     return wanted < s->max_accel[i] ? wanted : s->max_accel[i];
 }
@@ -144,7 +144,7 @@ static void place_candidates(nasmc_controller *c)
 static double candidate_limit(const nasmc_controller *c, int i, int m)
 {
     const double grid = c->state.fw.limit_grid[m][i];
-    const double floor = detect_floor(&c->settings, i);
+    const double floor = detect_floor(c, i);
     return grid > floor ? grid : floor;
 }
 
@@ -280,7 +280,7 @@ static int closing_at_a_ramp(const nasmc_controller *c, int i, double *rate)
      * firmware ramp there is: a robot behind a ramp soon moves at its rate */
     if (!(dx_late * dx_early > 0.0 && dx_late * gap_late > 0.0 && dx_early * gap_early > 0.0))
         return 0;
-    if (dx_low < 0.9 * detect_floor(s, i) * s->t0) return 0;
+    if (dx_low < 0.9 * detect_floor(c, i) * s->t0) return 0;
     if (dx_high - dx_low > DETECT_CLOSING_FLAT * dx_high) return 0;
     if (dx_high * DETECT_RATIO >= step) return 0;
     /* the gap moved by two of those steps at least between the halves
@@ -309,7 +309,7 @@ static void lower_limit(nasmc_controller *c, int i, double observed)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_firmware_state *fw = &c->state.fw;
-    const double floor = detect_floor(s, i);
+    const double floor = detect_floor(c, i);
     const double lowered = observed > floor ? observed : floor;
     const double step = lowered * s->t0;
     double restart = fw->v_hist[NASMC_DETECT_WINDOW][i];

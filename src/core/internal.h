@@ -60,7 +60,7 @@ typedef struct {
  * by at this sample time (exactly 1 at the design's). */
 static inline double nasmc_per_sample(const nasmc_settings *s)
 {
-    return s->t0 == s->design_sample_time ? 1.0 : s->t0 / s->design_sample_time;
+    return s->t0 / s->design_sample_time;
 }
 
 /* The law of a controller type (a valid one). */
