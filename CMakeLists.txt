@@ -95,6 +95,7 @@ add_library(nasmc_core
   src/core/sliding.c
   src/core/baselines.c
   src/core/firmware.c
+  src/core/swing_guard.c
   src/core/settings.c
   src/core/plant.c
   src/core/trajectory.c)
@@ -240,6 +241,9 @@ if(CATKIN_ENABLE_TESTING)
   # Sweep cases of every class for the NA-SMC, told and not told (about a second).
   catkin_add_gtest(test_sweep test/test_sweep.cpp)
   target_link_libraries(test_sweep nasmc_sweeplib gtest_main)
+
+  catkin_add_gtest(test_swing_guard test/test_swing_guard.cpp)
+  target_link_libraries(test_swing_guard nasmc_sweeplib gtest_main)
 
   catkin_add_gtest(test_config test/test_config.cpp)
   target_link_libraries(test_config nasmc_config gtest_main)

@@ -23,6 +23,7 @@ set(NASMC_FUZZ_CORE_SOURCES
   ${NASMC_FUZZ_ROOT}/src/core/controller.c
   ${NASMC_FUZZ_ROOT}/src/core/sliding.c
   ${NASMC_FUZZ_ROOT}/src/core/firmware.c
+  ${NASMC_FUZZ_ROOT}/src/core/swing_guard.c
   ${NASMC_FUZZ_ROOT}/src/core/baselines.c
   ${NASMC_FUZZ_ROOT}/src/core/settings.c
   ${NASMC_FUZZ_ROOT}/src/core/plant.c

@@ -72,6 +72,8 @@ float64[2] max_speed         # [m/s, rad/s]
 float64[2] max_accel         # [m/s^2, rad/s^2]
 float64[2] accel_limit       # [m/s^2, rad/s^2]
 int32 delay_steps            # command delay in effect [samples], fixed or estimated
+float64 kinematic_scale      # swing guard: factor on the kinematic gains (3), 1 until x_ref swung
+                             # between its speed limits (STATUS_POSE_LOOP_BACKED_OFF)
 
 # status: NASMC_STATUS_* bits of the core (nasmc/controller.h).
 uint32 STATUS_INPUT_REJECTED = 1
@@ -85,4 +87,5 @@ uint32 STATUS_OUTPUT_GUARDED = 128
 uint32 STATUS_LIMIT_OBSERVED = 256    # accel_limit lowered below max_accel
 uint32 STATUS_GOVERNOR_ACTIVE = 512   # the reference clock runs slow or catches up
 uint32 STATUS_MODEL_CHANGED = 1024    # the prediction error jumped: the least squares P was widened
+uint32 STATUS_POSE_LOOP_BACKED_OFF = 2048 # the swing guard slowed the pose loop: kinematic_scale < 1
 uint32 status

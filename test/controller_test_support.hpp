@@ -33,8 +33,9 @@ inline nasmc_settings default_settings(nasmc_controller_type type) {
   s.delay_steps = 0;
   s.detect_limits = 0;
   s.governor_enabled = 0;
-  s.kinematic_design_gain = 1e-3;  // nor the kinematic gains' scaling
-  s.kinematic_preview_gain = 0.0;  // nor the corner preview (test_closed_loop.cpp)
+  s.kinematic_design_gain = 1e-3;   // nor the kinematic gains' scaling
+  s.kinematic_preview_gain = 0.0;   // nor the corner preview (test_closed_loop.cpp)
+  s.kinematic_swing_backoff = 1.0;  // nor the swing guard (test_swing_guard.cpp)
   return s;
 }
 

@@ -213,7 +213,8 @@ TEST(ControllerStatus, EveryBitHasAName) {
   EXPECT_EQ(nasmc_status_bit_name(-1), nullptr);
   EXPECT_STREQ(nasmc_status_bit_name(7), "output_guarded");
   EXPECT_EQ(1u << 7, static_cast<unsigned>(NASMC_STATUS_OUTPUT_GUARDED));
-  EXPECT_EQ(1u << (NASMC_STATUS_BIT_COUNT - 1), static_cast<unsigned>(NASMC_STATUS_MODEL_CHANGED));
+  EXPECT_EQ(1u << (NASMC_STATUS_BIT_COUNT - 1),
+            static_cast<unsigned>(NASMC_STATUS_POSE_LOOP_BACKED_OFF));
 }
 
 }  // namespace

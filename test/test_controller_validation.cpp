@@ -100,6 +100,18 @@ TEST(ControllerInit, RefusesBadGains) {
   s.kinematic_preview_gain = std::nan("");
   expect_refused(s, {"preview_gain"}, "preview gain NaN");
   s = good;
+  s.kinematic_swing_backoff = 0.0;  // controller.h: in (0, 1]
+  expect_refused(s, {"swing_backoff"}, "swing backoff 0");
+  s = good;
+  s.kinematic_swing_backoff = 1.2;
+  expect_refused(s, {"swing_backoff"}, "swing backoff > 1");
+  s = good;
+  s.kinematic_swing_floor = std::nan("");
+  expect_refused(s, {"swing_floor"}, "swing floor NaN");
+  s = good;
+  s.kinematic_swing_floor = 0.0;
+  expect_refused(s, {"swing_floor"}, "swing floor 0");
+  s = good;
   s.alpha[0] = -1.0;
   expect_refused(s, {"alpha"}, "alpha < 0");
   s = good;

@@ -89,7 +89,8 @@ TEST(InterfaceCodes, StatusEnumeratorsMatchTheirNames) {
       {"STATUS_OUTPUT_GUARDED", NASMC_STATUS_OUTPUT_GUARDED},
       {"STATUS_LIMIT_OBSERVED", NASMC_STATUS_LIMIT_OBSERVED},
       {"STATUS_GOVERNOR_ACTIVE", NASMC_STATUS_GOVERNOR_ACTIVE},
-      {"STATUS_MODEL_CHANGED", NASMC_STATUS_MODEL_CHANGED}};
+      {"STATUS_MODEL_CHANGED", NASMC_STATUS_MODEL_CHANGED},
+      {"STATUS_POSE_LOOP_BACKED_OFF", NASMC_STATUS_POSE_LOOP_BACKED_OFF}};
   const Constants core = core_status_bits();
   ASSERT_EQ(enumerators.size(), core.size());
   for (const auto& kv : enumerators) {

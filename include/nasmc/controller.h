@@ -100,27 +100,30 @@ typedef enum {
 
 /* Status bits of nasmc_output.status: outcomes, not errors. */
 enum {
-    NASMC_STATUS_INPUT_REJECTED = 1u << 0,    /* non-finite or implausible
-                                                 input: u = 0 */
-    NASMC_STATUS_SPEED_LIMITED = 1u << 1,     /* |u| clipped to max_speed */
-    NASMC_STATUS_ACCEL_LIMITED = 1u << 2,     /* du clipped to max_accel T0 */
-    NASMC_STATUS_WEIGHTS_PROJECTED = 1u << 3, /* a weight hit chi_W */
-    NASMC_STATUS_G_CLAMPED = 1u << 4,         /* g_hat held in [g_min, g_max] */
-    NASMC_STATUS_ADAPTATION_FROZEN = 1u << 5, /* no weight update this step */
-    NASMC_STATUS_REF_LIMITED = 1u << 6,       /* x_ref clipped to max_speed */
-    NASMC_STATUS_OUTPUT_GUARDED = 1u << 7,    /* the law gave a non-finite
-                                                 command: a stop was sent */
-    NASMC_STATUS_LIMIT_OBSERVED = 1u << 8,    /* the robot accelerates more
-                                                 slowly than max_accel: the
-                                                 limit in effect was lowered */
-    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9,   /* the reference clock runs
-                                                 slow or catches up */
-    NASMC_STATUS_MODEL_CHANGED = 1u << 10     /* the one-step prediction
-                                                 error jumped (a load change):
-                                                 the least squares covariance
-                                                 was widened along q */
+    NASMC_STATUS_INPUT_REJECTED = 1u << 0,       /* non-finite or implausible
+                                                    input: u = 0 */
+    NASMC_STATUS_SPEED_LIMITED = 1u << 1,        /* |u| clipped to max_speed */
+    NASMC_STATUS_ACCEL_LIMITED = 1u << 2,        /* du clipped to max_accel T0 */
+    NASMC_STATUS_WEIGHTS_PROJECTED = 1u << 3,    /* a weight hit chi_W */
+    NASMC_STATUS_G_CLAMPED = 1u << 4,            /* g_hat held in [g_min, g_max] */
+    NASMC_STATUS_ADAPTATION_FROZEN = 1u << 5,    /* no weight update this step */
+    NASMC_STATUS_REF_LIMITED = 1u << 6,          /* x_ref clipped to max_speed */
+    NASMC_STATUS_OUTPUT_GUARDED = 1u << 7,       /* the law gave a non-finite
+                                                    command: a stop was sent */
+    NASMC_STATUS_LIMIT_OBSERVED = 1u << 8,       /* the robot accelerates more
+                                                    slowly than max_accel: the
+                                                    limit in effect was lowered */
+    NASMC_STATUS_GOVERNOR_ACTIVE = 1u << 9,      /* the reference clock runs
+                                                    slow or catches up */
+    NASMC_STATUS_MODEL_CHANGED = 1u << 10,       /* the one-step prediction
+                                                    error jumped (a load change):
+                                                    the least squares covariance
+                                                    was widened along q */
+    NASMC_STATUS_POSE_LOOP_BACKED_OFF = 1u << 11 /* the swing guard has slowed
+                                                    the pose loop (3):
+                                                    kinematic_scale < 1 */
 };
-#define NASMC_STATUS_BIT_COUNT 11
+#define NASMC_STATUS_BIT_COUNT 12
 
 /* RBF layer (14): phi_j(z) = exp(-||z - c_j||^2 / sigma_j^2) on scaled
  * inputs z_i = x_bar_i / scale_i. */
@@ -159,6 +162,18 @@ typedef struct {
      * L then falls by at most one a sample.
      * 0.5 by default, 0 = off. [-], in [0, 2] */
     double kinematic_preview_gain;
+    /* Swing guard (not in the paper): when x_ref of either channel swings
+     * from one speed limit to the other and back (two reversals, each
+     * within NASMC_SWING_WINDOW s of the last and with the position error
+     * not smaller than 0.9 of the one at the reversal before), the pose
+     * loop is faster than the robot can follow: gain and saturation of (3)
+     * are multiplied by swing_backoff, down to swing_floor times their
+     * value, and stay there until reset or new limits. Not counted in the
+     * first NASMC_SWING_WARMUP s, while the limit detector and the delay
+     * estimate settle. 0.7 and 0.5 by default; swing_backoff 1 = off.
+     * [-], in (0, 1] each */
+    double kinematic_swing_backoff;
+    double kinematic_swing_floor;
 
     /* Limits of the robot, applied to x_ref and to u. */
     double max_speed[2]; /* [m/s, rad/s] */
@@ -270,6 +285,12 @@ typedef struct {
     double adaptive_leak[6];  /* L diagonal (sigma-modification) */
 } nasmc_settings;
 
+/* Swing guard (kinematic_swing_backoff): the longest time between two
+ * reversals of x_ref that count as one swing, and the time from the start
+ * (or a reset) before any counts. [s] */
+#define NASMC_SWING_WINDOW 3.0
+#define NASMC_SWING_WARMUP 10.0
+
 /* Samples over which the limit detector averages accelerations. */
 #define NASMC_DETECT_WINDOW 5
 /* Candidate limits the detector weighs against each other: max_accel
@@ -363,6 +384,12 @@ typedef struct {
     double governor_error_prev;
     int governor_count;
     int preview_steps; /* L of the corner preview at step k-1 */
+    /* swing guard: the factor on (3)'s gain and saturation; per channel
+     * the sign of x_ref's last visit to a speed limit, the samples since,
+     * the reversals counted and the position error at the last one */
+    double kinematic_scale;
+    int swing_sign[2], swing_age[2], swing_count[2];
+    double swing_error[2];
 } nasmc_state;
 
 /* Constants init() derives from the settings, so that step() divides by
@@ -402,14 +429,16 @@ typedef struct {
     double u_delta[2];     /* robust term inside (16), before 1/g_hat */
     double surface_energy; /* 0.5 sum S_i^2: the S part of (31) */
     double weight_norm_f, weight_norm_g, weight_norm_delta; /* Frobenius */
-    double accel_limit[2]; /* acceleration limit in effect [m/s^2, rad/s^2]:
-                              max_accel, or lower where observed */
-    int delay_steps;       /* command delay in effect (fixed or estimated) */
-    double reference_rate; /* governor: advance the reference clock by this
-                              many T0 this sample (1 when off) */
-    double reference_lag;  /* governor: how far the reference clock is
-                              behind time [s], >= 0 */
-    unsigned status;       /* NASMC_STATUS_* bits */
+    double accel_limit[2];  /* acceleration limit in effect [m/s^2, rad/s^2]:
+                               max_accel, or lower where observed */
+    int delay_steps;        /* command delay in effect (fixed or estimated) */
+    double reference_rate;  /* governor: advance the reference clock by this
+                               many T0 this sample (1 when off) */
+    double reference_lag;   /* governor: how far the reference clock is
+                               behind time [s], >= 0 */
+    double kinematic_scale; /* swing guard: factor on (3)'s gain and
+                               saturation, in [swing_floor, 1] */
+    unsigned status;        /* NASMC_STATUS_* bits */
 } nasmc_output;
 
 typedef struct {

@@ -57,6 +57,13 @@ std::vector<Entry> loop_entries() {
            "corner preview: (3) looks round(gain * velocity jump / (accel limit T0)) samples "
            "further; 0 = off",
            [](nasmc_settings* s) { return &s->kinematic_preview_gain; }),
+      real("kinematic.swing_backoff", 1, "-",
+           "swing guard: factor on the kinematic gains each time x_ref swings between its "
+           "speed limits; 1 = off",
+           [](nasmc_settings* s) { return &s->kinematic_swing_backoff; }),
+      real("kinematic.swing_floor", 1, "-",
+           "swing guard: the kinematic gains are never backed off below this share",
+           [](nasmc_settings* s) { return &s->kinematic_swing_floor; }),
       real("limits.max_speed", 2, "m/s, rad/s", "command and x_ref limits",
            [](nasmc_settings* s) { return s->max_speed; }),
       real("limits.max_accel", 2, "m/s^2, rad/s^2", "command rate limits",

@@ -131,6 +131,7 @@ void nasmc_controller_reset(nasmc_controller *c)
         st->rls_error_var[i] = NASMC_RLS_CHANGE_ERROR_INIT * NASMC_RLS_CHANGE_ERROR_INIT;
     for (i = 0; i < 6; ++i) st->theta_hat[i] = s->adaptive_theta_init.theta[i];
     nasmc_firmware_reset(c);
+    nasmc_swing_guard_reset(c);
     st->reference_rate = 1.0;
 }
 
@@ -160,6 +161,7 @@ static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s,
                                    nasmc_error_info *info)
 {
     nasmc_error err = nasmc_settings_validate(s, info);
+    int guard_restart;
     if (err != NASMC_OK) return err;
     if (s->type != c->settings.type)
         return nasmc_fail(info, "controller type %s -> %s needs nasmc_controller_init",
@@ -169,9 +171,14 @@ static nasmc_error change_settings(nasmc_controller *c, const nasmc_settings *s,
         return nasmc_fail(info, "sample_time %g -> %g needs nasmc_controller_init", c->settings.t0,
                           s->t0);
     limits_restart = limits_restart || !same_limits(s, &c->settings);
+    /* the guard's evidence was gathered against the old limits */
+    guard_restart = limits_restart ||
+                    s->kinematic_swing_backoff != c->settings.kinematic_swing_backoff ||
+                    s->kinematic_swing_floor != c->settings.kinematic_swing_floor;
     install_settings(c, s);
     keep_weights_in_bounds(c);
     if (limits_restart) nasmc_firmware_limits_changed(c);
+    if (guard_restart) nasmc_swing_guard_reset(c);
     return NASMC_OK;
 }
 
@@ -275,7 +282,7 @@ void nasmc_input_fill(nasmc_input *in, const double pose[3], const double speed[
 static const char *const kStatusName[NASMC_STATUS_BIT_COUNT] = {
     "input_rejected", "speed_limited",     "accel_limited", "weights_projected",
     "g_clamped",      "adaptation_frozen", "ref_limited",   "output_guarded",
-    "limit_observed", "governor_active",   "model_changed"};
+    "limit_observed", "governor_active",   "model_changed", "pose_loop_backed_off"};
 
 const char *nasmc_status_bit_name(int bit)
 {
@@ -345,6 +352,8 @@ static void fill_firmware_outputs(const nasmc_controller *c, nasmc_output *out)
     out->delay_steps = st->fw.delay;
     out->reference_rate = st->reference_rate;
     out->reference_lag = st->reference_lag;
+    out->kinematic_scale = st->kinematic_scale;
+    if (st->kinematic_scale < 1.0) out->status |= NASMC_STATUS_POSE_LOOP_BACKED_OFF;
 }
 
 static void reject(nasmc_controller *c, nasmc_output *out)
@@ -387,9 +396,10 @@ static void point_step(double a, double t0, const double p[3], const double x[2]
     next[2] = p[2] + t0 * x[1];
 }
 
-/* Gain and saturation of (3) for the robot as it is now: scaled by the
- * square root of the smallest of limit in effect / design_accel and the
- * law's g / design_gain, so the pose loop stays slower than the robot. */
+/* Gain and saturation of (3) for the robot as it is now: times the swing
+ * guard's factor, and scaled by the square root of the smallest of limit
+ * in effect / design_accel and the law's g / design_gain, so the pose
+ * loop stays slower than the robot. */
 static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, const nasmc_law *law)
 {
     const nasmc_settings *s = &c->settings;
@@ -398,8 +408,8 @@ static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, con
     double ratio = 1.0, g[2];
     int i;
     for (i = 0; i < 2; ++i) {
-        kin.gain[i] = fmin(1.0, kin.gain[i] * per_sample);
-        kin.saturation[i] *= per_sample;
+        kin.gain[i] = fmin(1.0, kin.gain[i] * per_sample) * c->state.kinematic_scale;
+        kin.saturation[i] *= per_sample * c->state.kinematic_scale;
     }
     for (i = 0; i < 2; ++i) {
         const double r = c->state.fw.accel_limit[i] / s->kinematic_design_accel[i];
@@ -677,6 +687,7 @@ void nasmc_controller_step(nasmc_controller *c, const nasmc_input *in, nasmc_out
     nasmc_firmware_observe(c, in->speed, ctx.learn);
     predict(c, law, in, &ctx, x_ahead, out);
     ctx.x = x_ahead;
+    nasmc_swing_guard_observe(c, ctx.x_ref, out->pose_error);
     speed_error(c, in, &ctx, out);
 
     adapted = law->adapt && c->state.have_prev && !ctx.freeze && law->adapt(c, &ctx, out);

@@ -120,6 +120,12 @@ int nasmc_firmware_lagging(const nasmc_controller *c, int channel);
  * to the test (a ramp followed, or the limit lowered or raised). */
 int nasmc_firmware_limit_judged(const nasmc_controller *c, int channel);
 
+/* Swing guard (swing_guard.c). */
+void nasmc_swing_guard_reset(nasmc_controller *c);
+/* Step k: x_ref(k) of (3) before its clamp to max_speed, and r~(k). */
+void nasmc_swing_guard_observe(nasmc_controller *c, const double x_ref[2],
+                               const double pose_error[2]);
+
 /* (14) with the reciprocals of scale and sigma^2 precomputed. */
 void nasmc_rbf_eval_cached(const nasmc_rbf *rbf, const double inv_scale[NASMC_RBF_INPUTS],
                            const double inv_width2[NASMC_NEURONS],

@@ -72,6 +72,8 @@ static void default_loop(nasmc_settings *s)
     s->kinematic_design_accel[1] = 5.0;
     s->kinematic_design_gain = 0.2;
     s->kinematic_preview_gain = 0.5;
+    s->kinematic_swing_backoff = 0.7;
+    s->kinematic_swing_floor = 0.5;
 
     s->max_speed[0] = 0.75;
     s->max_speed[1] = 1.745;
@@ -264,6 +266,12 @@ static nasmc_error validate_loop(const nasmc_settings *s, nasmc_error_info *info
             "kinematic.design_gain must be in (0, 1e3] (got %g)", s->kinematic_design_gain);
     REQUIRE(in_range(s->kinematic_preview_gain, 0.0, 2.0),
             "kinematic.preview_gain must be in [0, 2] (got %g)", s->kinematic_preview_gain);
+    REQUIRE(isfinite(s->kinematic_swing_backoff) && s->kinematic_swing_backoff > 0.0 &&
+                s->kinematic_swing_backoff <= 1.0,
+            "kinematic.swing_backoff must be in (0, 1] (got %g)", s->kinematic_swing_backoff);
+    REQUIRE(isfinite(s->kinematic_swing_floor) && s->kinematic_swing_floor > 0.0 &&
+                s->kinematic_swing_floor <= 1.0,
+            "kinematic.swing_floor must be in (0, 1] (got %g)", s->kinematic_swing_floor);
     for (i = 0; i < 2; ++i) {
         REQUIRE(isfinite(s->kinematic.gain[i]) && s->kinematic.gain[i] > 0.0 &&
                     s->kinematic.gain[i] <= 1.0,

@@ -207,6 +207,7 @@ void ControllerNode::init_controller(nasmc_settings settings) {
   for (int i = 0; i < 2; ++i) last_output_.accel_limit[i] = settings.max_accel[i];
   last_output_.delay_steps = settings.delay_steps < 0 ? 0 : settings.delay_steps;
   last_output_.reference_rate = 1.0;
+  last_output_.kinematic_scale = 1.0;
   load_initial_weights();
 }
 
@@ -597,6 +598,15 @@ void ControllerNode::report_step_output(const nasmc_output& out) {
                       "the speed prediction error jumped (a load change?): the least squares fit "
                       "reopened its covariance; g_hat now [%.3f, %.3f]",
                       out.g_hat[0], out.g_hat[1]);
+  if (out.kinematic_scale < last_kinematic_scale_)
+    ROS_WARN(
+        "the speed reference swung between its limits with the error not shrinking: the pose "
+        "loop is faster than the robot follows (a firmware acceleration limit or a command delay "
+        "the controller was not told?). Kinematic gains backed off to %.2f of kinematic.gain "
+        "(floor kinematic.swing_floor %.2f); limits in effect [%.3f m/s^2, %.3f rad/s^2], delay %d",
+        out.kinematic_scale, controller_.settings.kinematic_swing_floor, out.accel_limit[0],
+        out.accel_limit[1], out.delay_steps);
+  last_kinematic_scale_ = out.kinematic_scale;
   if (out.delay_steps != last_delay_steps_) {
     ROS_INFO("command delay in effect: %d samples (%s)", out.delay_steps,
              controller_.settings.delay_steps == NASMC_DELAY_AUTO
@@ -924,6 +934,7 @@ void ControllerNode::hold(nasmc::ControllerState* state) {
   supervise_hold(state->header.stamp, *state);
   for (int i = 0; i < 2; ++i) state->accel_limit[i] = last_output_.accel_limit[i];
   state->delay_steps = last_output_.delay_steps;
+  state->kinematic_scale = last_output_.kinematic_scale;
   state->reference_rate = 0;
   state->reference_lag = last_output_.reference_lag;
   state_pub_.publish(*state);
@@ -1002,6 +1013,7 @@ void ControllerNode::publish_step_state(nasmc::ControllerState* state, const nas
   state->f_structure = static_cast<uint8_t>(controller_.settings.f_structure);
   state->adaptation_law = static_cast<uint8_t>(controller_.settings.adaptation_law);
   state->delay_steps = out.delay_steps;
+  state->kinematic_scale = out.kinematic_scale;
   state->reference_rate = rate;
   state->reference_lag = out.reference_lag;
   state->status = out.status;

@@ -174,8 +174,9 @@ class ControllerNode {
   DriverLimits driver_limits_;
   bool driver_heard_ = false;
   LimitSet limits_in_effect_;
-  int last_delay_steps_ = INT_MIN;  // delay reported last; INT_MIN = none yet
-  nasmc_output last_output_{};      // for the ~state of periods without a step
+  int last_delay_steps_ = INT_MIN;     // delay reported last; INT_MIN = none yet
+  double last_kinematic_scale_ = 1.0;  // swing guard's factor reported last
+  nasmc_output last_output_{};         // for the ~state of periods without a step
 
   // Odometry seen so far.
   OdometrySample latest_;
