@@ -162,10 +162,11 @@ typedef struct {
      * L then falls by at most one a sample.
      * 0.5 by default, 0 = off. [-], in [0, 2] */
     double kinematic_preview_gain;
-    /* Swing guard (not in the paper): when x_ref of either channel swings
-     * from one speed limit to the other and back (two reversals, each
-     * within NASMC_SWING_WINDOW s of the last and with the position error
-     * not smaller than 0.9 of the one at the reversal before), the pose
+    /* Swing guard (not in the paper): when x_ref of either channel goes
+     * from one speed limit to the other and back (two reversals, the
+     * second within NASMC_SWING_WINDOW s of x_ref's last sample at the
+     * other limit and with the position error not smaller than 0.9 of the
+     * one at the first), the pose
      * loop is faster than the robot can follow: gain and saturation of (3)
      * are multiplied by swing_backoff, down to swing_floor times their
      * value, and stay there until reset or new limits. Not counted in the
@@ -285,9 +286,9 @@ typedef struct {
     double adaptive_leak[6];  /* L diagonal (sigma-modification) */
 } nasmc_settings;
 
-/* Swing guard (kinematic_swing_backoff): the longest time between two
- * reversals of x_ref that count as one swing, and the time from the start
- * (or a reset) before any counts. [s] */
+/* Swing guard (kinematic_swing_backoff): the longest time from x_ref's
+ * last sample at one speed limit to a reversal at the other that counts,
+ * and the time from the start (or a reset) before any counts. [s] */
 #define NASMC_SWING_WINDOW 3.0
 #define NASMC_SWING_WARMUP 10.0
 
@@ -399,6 +400,7 @@ typedef struct {
     double inv_forgetting;                 /* 1 / rls_forgetting */
     double inv_scale[2][NASMC_RBF_INPUTS]; /* 1/scale of phi, psi */
     double inv_width2[2][NASMC_NEURONS];   /* 1/sigma^2 of phi, psi */
+    int swing_window, swing_warmup;        /* NASMC_SWING_WINDOW, _WARMUP in samples */
 } nasmc_cache;
 
 typedef struct {

@@ -68,6 +68,8 @@ static void nasmc_cache_init(nasmc_controller *c)
     int n, i;
     for (i = 0; i < 2; ++i) c->cache.rho[i] = s->lambda[i] * s->t0 - 1.0;
     c->cache.inv_forgetting = 1.0 / s->rls_forgetting;
+    c->cache.swing_window = (int)floor(NASMC_SWING_WINDOW / s->t0 + 0.5);
+    c->cache.swing_warmup = (int)floor(NASMC_SWING_WARMUP / s->t0 + 0.5);
     for (n = 0; n < 2; ++n) {
         for (i = 0; i < NASMC_RBF_INPUTS; ++i) c->cache.inv_scale[n][i] = 1.0 / rbf[n]->scale[i];
         for (i = 0; i < NASMC_NEURONS; ++i)

@@ -8,18 +8,14 @@
 
 /* x_ref visits a limit when it is beyond this share of max_speed. */
 #define SWING_SHARE 0.9
-/* Reversals, each within NASMC_SWING_WINDOW of the one before, that make
- * a swing. */
+/* Reversals in a row that make a swing; all but the first must count
+ * (within NASMC_SWING_WINDOW of x_ref's last sample at the other limit,
+ * and SWING_SUSTAINED). */
 #define SWING_REVERSALS 2
 /* A reversal counts only if the position error then is at least this
  * share of the one at the reversal before: a transient that converges
  * (the approach to the path at the start) swings with a shrinking error. */
 #define SWING_SUSTAINED 0.9
-
-static int samples_of(const nasmc_settings *s, double seconds)
-{
-    return (int)floor(seconds / s->t0 + 0.5);
-}
 
 void nasmc_swing_guard_reset(nasmc_controller *c)
 {
@@ -40,10 +36,10 @@ void nasmc_swing_guard_observe(nasmc_controller *c, const double x_ref[2],
     const nasmc_settings *s = &c->settings;
     nasmc_state *st = &c->state;
     const double error = hypot(pose_error[0], pose_error[1]);
-    const int window = samples_of(s, NASMC_SWING_WINDOW);
+    const int window = c->cache.swing_window;
     int i;
     if (!(s->kinematic_swing_backoff < 1.0)) return;
-    if (st->steps < (uint64_t)samples_of(s, NASMC_SWING_WARMUP)) return;
+    if (st->steps < (uint64_t)c->cache.swing_warmup) return;
     for (i = 0; i < 2; ++i) {
         const double edge = SWING_SHARE * s->max_speed[i];
         const int side = x_ref[i] >= edge ? 1 : x_ref[i] <= -edge ? -1 : 0;
