@@ -33,9 +33,9 @@ kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
                            # limit cycles fall by 39-44 %, fewest runs above 1.5x (README, "Corner preview")
   swing_backoff: 0.7       # [-], in (0, 1], 1 = off: the swing guard. When x_ref of either channel goes from
                            # one speed limit to the other and back, the return within 3 s of leaving, with
-                           # the position error not shrinking (a pose loop faster than the robot: a firmware limit or a
-                           # delay it was not told), gain and saturation above are multiplied by this, and
-                           # stay so until a reset or new limits. Not in the first 10 s (the approach)
+                           # the position error not shrinking (a pose loop faster than the robot: a firmware
+                           # limit or a delay it was not told), gain and saturation above are multiplied by
+                           # this, and stay so until a reset or new limits. Not in the first 10 s (the approach)
   swing_floor: 0.5         # [-], in (0, 1]: never below this share of their values. Both chosen on the
                            # sweep's tuning seeds and bench/beyond_ranges --seed 1 (README, "Swing guard")
 
