@@ -136,8 +136,10 @@ static inline void fz_check_weights(const nasmc_controller *c)
                  nf, s->bound_f);
         FZ_CHECK(isfinite(nd) && nd <= s->bound_delta * (1.0 + 1e-9),
                  "||w_delta[%d]|| = %g, bound_delta %g", i, nd, s->bound_delta);
-        FZ_CHECK(st->w_g[i] >= s->g_min && st->w_g[i] <= s->g_max,
-                 "g_hat[%d] = %g outside [%g, %g]", i, st->w_g[i], s->g_min, s->g_max);
+        /* g_min as the core applies it: scaled by t0 / design_sample_time */
+        FZ_CHECK(st->w_g[i] >= nasmc_settings_g_min(s) && st->w_g[i] <= s->g_max,
+                 "g_hat[%d] = %g outside [%g, %g]", i, st->w_g[i], nasmc_settings_g_min(s),
+                 s->g_max);
         {
             /* the least squares covariance: finite, symmetric, positive
              * diagonal, trace under its cap */

@@ -65,7 +65,7 @@ const double* flat(const Weights& w, int* n) {
 // What ControllerNode::load_initial_weights refuses after a good parse.
 bool within_settings(const nasmc_settings& s, const Weights& w) {
   for (int i = 0; i < 2; ++i)
-    if (w.w_g[i] < s.g_min || w.w_g[i] > s.g_max) return false;
+    if (w.w_g[i] < nasmc_settings_g_min(&s) || w.w_g[i] > s.g_max) return false;
   const double bounds[2] = {s.bound_f, s.bound_delta};
   for (int m = 0; m < 2; ++m)
     for (int i = 0; i < 2; ++i) {
