@@ -342,11 +342,11 @@ typedef struct {
     double limit_cov[NASMC_LIMIT_CANDIDATES][2][3][3];
     double limit_residual[NASMC_LIMIT_CANDIDATES][2];
     int raise_run[2]; /* samples a higher candidate explained them clearly better */
-    /* linear only: the residuals over the ramps of v, their forgotten
+    /* per channel: the residuals over the ramps of v, their forgotten
      * count, the samples a lower candidate won them in a row */
-    double ramp_residual[NASMC_LIMIT_CANDIDATES];
-    double ramp_weight;
-    int lower_run;
+    double ramp_residual[NASMC_LIMIT_CANDIDATES][2];
+    double ramp_weight[2];
+    int lower_run[2];
     int weighed; /* samples weighed since the reset, counted up to a warm-up */
 } nasmc_firmware_state;
 

@@ -121,9 +121,11 @@ void nasmc_firmware_limits_changed(nasmc_controller *c)
         fw->run_peak[i] = 0.0;
     }
     /* the ramps' evidence was of the old candidates */
-    fw->lower_run = 0;
-    fw->ramp_weight = 0.0;
-    for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m) fw->ramp_residual[m] = 0.0;
+    for (i = 0; i < 2; ++i) {
+        fw->lower_run[i] = 0;
+        fw->ramp_weight[i] = 0.0;
+        for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m) fw->ramp_residual[m][i] = 0.0;
+    }
     if (c->settings.delay_steps != NASMC_DELAY_AUTO) fw->delay = c->settings.delay_steps;
     place_candidates(c);
 }
@@ -437,23 +439,31 @@ static double fit3(double a[3], double p[3][3], const double phi[3], double y)
 /* The third sign of a lower limit, for a robot so sluggish that its
  * speeds never show a ramp's shape (the first two signs): over the
  * model's ramps, a lower candidate explains the speeds clearly better
- * than the limit in effect. Linear only, as closing_at_a_ramp(). */
-static void lower_by_evidence(nasmc_controller *c)
+ * than the limit in effect. On the angular channel too, where a corner's
+ * ramp is short and the robot's own lag (theta2) shapes it: there the
+ * limit goes to the top of the winning candidate's cell, not to the
+ * candidate, since a limit below the firmware's costs more than one above
+ * it (seed 3 case 48 blended, not told: 3.02 rad/s^2 found as 2.43, 26 ->
+ * 142 mm). On the linear channel the keep-up raise corrects a low limit,
+ * and the top of the cell on both channels lost (seeds 1, 3, 4, 11-13 not
+ * told blended: above 1.5x the best peer 12 -> 19 of 1800). */
+static void lower_by_evidence(nasmc_controller *c, int i)
 {
     nasmc_firmware_state *fw = &c->state.fw;
-    const int now = nearest_candidate(fw, 0, fw->accel_limit[0]);
+    const int now = nearest_candidate(fw, i, fw->accel_limit[i]);
     int m, lowest = now;
-    fw->ramp_weight = EVIDENCE_FORGETTING * fw->ramp_weight + 1.0;
+    fw->ramp_weight[i] = EVIDENCE_FORGETTING * fw->ramp_weight[i] + 1.0;
     for (m = now + 1; m < NASMC_LIMIT_CANDIDATES; ++m)
-        if (fw->ramp_residual[m] < fw->ramp_residual[lowest]) lowest = m;
-    if (lowest == now || fw->ramp_weight < EVIDENCE_MIN ||
-        !(fw->ramp_residual[lowest] * DELAY_MARGIN < fw->ramp_residual[now])) {
-        fw->lower_run = 0;
+        if (fw->ramp_residual[m][i] < fw->ramp_residual[lowest][i]) lowest = m;
+    if (lowest == now || fw->ramp_weight[i] < EVIDENCE_MIN ||
+        !(fw->ramp_residual[lowest][i] * DELAY_MARGIN < fw->ramp_residual[now][i])) {
+        fw->lower_run[i] = 0;
         return;
     }
-    if (++fw->lower_run >= LOWER_CONFIRM) {
-        fw->lower_run = 0;
-        lower_limit(c, 0, candidate_limit(c, 0, lowest));
+    if (++fw->lower_run[i] >= LOWER_CONFIRM) {
+        const double top_of_cell = i == 1 ? 1.0 / sqrt(LIMIT_GRID_RATIO) : 1.0;
+        fw->lower_run[i] = 0;
+        lower_limit(c, i, candidate_limit(c, i, lowest) * top_of_cell);
     }
 }
 
@@ -462,12 +472,13 @@ static void weigh_limits(nasmc_controller *c)
 {
     const nasmc_settings *s = &c->settings;
     nasmc_firmware_state *fw = &c->state.fw;
-    int i, m, ramping;
+    int i, m, ramping[2];
     if (fw->hist_count < 2) return;
     if (fw->weighed < LOWER_WARMUP) fw->weighed++;
-    ramping = fw->hist_count > NASMC_DETECT_WINDOW && fw->weighed >= LOWER_WARMUP &&
-              fabs(fw->v_hist[0][0] - fw->v_hist[NASMC_DETECT_WINDOW][0]) >=
-                  DETECT_RAMP * fw->accel_limit[0] * NASMC_DETECT_WINDOW * s->t0;
+    for (i = 0; i < 2; ++i)
+        ramping[i] = fw->hist_count > NASMC_DETECT_WINDOW && fw->weighed >= LOWER_WARMUP &&
+                     fabs(fw->v_hist[0][i] - fw->v_hist[NASMC_DETECT_WINDOW][i]) >=
+                         DETECT_RAMP * fw->accel_limit[i] * NASMC_DETECT_WINDOW * s->t0;
     for (m = 0; m < NASMC_LIMIT_CANDIDATES; ++m)
         for (i = 0; i < 2; ++i) {
             const double phi[3] = {fw->limit_applied[m][i], fw->x_hist[1][i], 1.0};
@@ -475,14 +486,14 @@ static void weigh_limits(nasmc_controller *c)
             const double err = fit3(fw->limit_fit[m][i], fw->limit_cov[m][i], phi, y);
             double r = DELAY_FORGETTING * fw->limit_residual[m][i] + err * err;
             fw->limit_residual[m][i] = isfinite(r) ? r : 0.0;
-            if (i == 0 && ramping) {
-                r = EVIDENCE_FORGETTING * fw->ramp_residual[m] + err * err;
-                fw->ramp_residual[m] = isfinite(r) ? r : 0.0;
+            if (ramping[i]) {
+                r = EVIDENCE_FORGETTING * fw->ramp_residual[m][i] + err * err;
+                fw->ramp_residual[m][i] = isfinite(r) ? r : 0.0;
             }
         }
     for (i = 0; i < 2; ++i) {
         int now, best;
-        if (i == 0 && ramping) lower_by_evidence(c);
+        if (ramping[i]) lower_by_evidence(c, i);
         now = best = nearest_candidate(fw, i, fw->accel_limit[i]);
         for (m = 0; m < now; ++m)
             if (fw->limit_residual[m][i] < fw->limit_residual[best][i]) best = m;
