@@ -444,9 +444,10 @@ static double fit3(double a[3], double p[3][3], const double phi[3], double y)
  * limit goes to the top of the winning candidate's cell, not to the
  * candidate, since a limit below the firmware's costs more than one above
  * it (seed 3 case 48 blended, not told: 3.02 rad/s^2 found as 2.43, 26 ->
- * 142 mm). On the linear channel the keep-up raise corrects a low limit,
- * and the top of the cell on both channels lost (seeds 1, 3, 4, 11-13 not
- * told blended: above 1.5x the best peer 12 -> 19 of 1800). */
+ * 142 mm; at the top of the cell 2.74 and 34 mm). On the linear channel
+ * the keep-up raise corrects a low limit, and the top of the cell on both
+ * channels lost (seeds 1, 3, 4, 11-13 not told blended: above 1.5x the
+ * best peer 12 -> 19 of 1800). */
 static void lower_by_evidence(nasmc_controller *c, int i)
 {
     nasmc_firmware_state *fw = &c->state.fw;
