@@ -126,9 +126,10 @@ adaptation:                # (17)-(19), (28)-(30)
                            # the step, 32-58 % without); status model_changed
   rls_change_covariance: 0.3 # q^T P q after that widening [-]: the sample moves the fit 0.3/(mu + 0.3)
                            # of the way
-  rls_change_max_delay: 2  # [samples]: no widening while the delay in effect is longer: at 3 and 4 the
-                           # estimate of the delay itself is the least sure, and widening there lost on
-                           # the sweep (README, "A robot that changed")
+  rls_change_max_delay: 2  # [samples]: no widening while an estimated delay (delay_steps: auto) is longer:
+                           # at 3 and 4 the estimate itself is the least sure, and widening there lost on
+                           # the sweep. A delay the controller is told is trusted at any length (README,
+                           # "A robot that changed")
   leakage: 1.0e-5          # sigma in [0, 0.1]: Wf, Wdelta *= 1 - sigma after each update. The wide
                            # Gaussians are nearly collinear, so noise walks the weights along combinations
                            # that leave f_hat unchanged; this stops the walk (test_soak, 10^7 steps)

@@ -401,13 +401,15 @@ TEST(ControllerStep, LeastSquaresCovarianceStaysCappedWithoutExcitation) {
   EXPECT_GT(max_trace, 0.99 * s.rls_max_trace);
 }
 
-// The change detector through a load change (x2.5 at 20 s): with the
-// delay in effect (2, fixed) above rls_change_max_delay it stays off; at
-// or below it (2, the default) it widens P; with the threshold at 0 never.
+// The change detector through a load change (x2.5 at 20 s, plant delay
+// 2): an estimated delay (auto) above rls_change_max_delay keeps it off
+// from the step on, at or below it (2, the default) it widens P; a delay
+// the controller is told is trusted whatever rls_change_max_delay is; with
+// the threshold at 0 never.
 TEST(ControllerStep, ModelChangeWaitsForADelayItMayTrust) {
-  auto widened_samples = [](double max_delay, double threshold) {
+  auto widened_after_load = [](int delay_setting, double max_delay, double threshold) {
     nasmc_settings s = default_settings(NASMC_NASMC);
-    s.delay_steps = 2;
+    s.delay_steps = delay_setting;
     s.rls_change_max_delay = max_delay;
     s.rls_change_threshold[0] = s.rls_change_threshold[1] = threshold;
     nasmc_plant_settings p = disturbed_plant();
@@ -415,14 +417,19 @@ TEST(ControllerStep, ModelChangeWaitsForADelayItMayTrust) {
     p.load_changes[0].theta_scale[0] = p.load_changes[0].theta_scale[1] = 2.5;
     Loop loop(s, p, pentagon());
     int widened = 0;
-    loop.run(400, nullptr, [&](long, const nasmc_input&, const nasmc_output& out) {
+    loop.run(400, nullptr, [&](long k, const nasmc_input&, const nasmc_output& out) {
+      if (k * kT0 < p.load_changes[0].time) return;
+      // the estimate has found the plant's delay before the step
+      EXPECT_EQ(out.delay_steps, 2) << k;
       widened += (out.status & NASMC_STATUS_MODEL_CHANGED) != 0;
     });
     return widened;
   };
-  EXPECT_EQ(widened_samples(1.0, 4.0), 0);
-  EXPECT_GT(widened_samples(2.0, 4.0), 0);
-  EXPECT_EQ(widened_samples(2.0, 0.0), 0);
+  EXPECT_EQ(widened_after_load(NASMC_DELAY_AUTO, 1.0, 4.0), 0);
+  EXPECT_GT(widened_after_load(NASMC_DELAY_AUTO, 2.0, 4.0), 0);
+  EXPECT_GT(widened_after_load(2, 1.0, 4.0), 0);
+  EXPECT_GT(widened_after_load(2, 0.0, 4.0), 0);
+  EXPECT_EQ(widened_after_load(2, 2.0, 0.0), 0);
 }
 
 }  // namespace

@@ -252,9 +252,10 @@ typedef struct {
      * rls_change_covariance, so this sample moves the fit [W_fi, g_hat_i]
      * most of the way, and g_hat_i's own entry of P_i goes back to at
      * least rls_initial_covariance, so the next corners teach g_hat_i as at
-     * the start (NASMC_STATUS_MODEL_CHANGED). Not while the delay in
-     * effect exceeds rls_change_max_delay: the longer the delay, the less
-     * sure its estimate. */
+     * the start (NASMC_STATUS_MODEL_CHANGED). Not while an estimated
+     * delay (delay_steps NASMC_DELAY_AUTO) exceeds rls_change_max_delay:
+     * the longer the delay, the less sure its estimate; a configured
+     * delay_steps is trusted at any length. */
     double rls_change_threshold[2]; /* [-], 0 (off) or in [1, 1e3] */
     double rls_change_covariance;   /* [-], in (0, 1e3] */
     double rls_change_max_delay;    /* [samples], in [0, NASMC_MAX_DELAY_STEPS] */

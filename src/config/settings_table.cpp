@@ -147,7 +147,7 @@ std::vector<Entry> adaptation_entries() {
       real("adaptation.rls_change_covariance", 1, "-", "q^T P q after that widening",
            [](nasmc_settings* s) { return &s->rls_change_covariance; }),
       real("adaptation.rls_change_max_delay", 1, "samples",
-           "no widening while the delay in effect is longer",
+           "no widening while an estimated delay is longer (a configured one is trusted)",
            [](nasmc_settings* s) { return &s->rls_change_max_delay; }),
       real("adaptation.leakage", 1, "-", "sigma: W_f, W_delta shrink by 1 - sigma per update",
            [](nasmc_settings* s) { return &s->leakage; }),

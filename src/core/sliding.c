@@ -101,11 +101,13 @@ static int widen_on_change(nasmc_controller *c, int i, const double *q, double *
     const double qpq = *den - s->rls_forgetting;
     const double e2 = err * err, cap = threshold * threshold * st->rls_error_var[i];
     double qq = 0.0;
-    int j, l, widened = 0;
+    int j, l, widened = 0, delay_trusted;
     if (threshold <= 0.0) return 0;
     for (j = 0; j < P; ++j) qq += q[j] * q[j];
+    /* a long estimated delay is the least sure; a configured one is trusted */
+    delay_trusted = s->delay_steps != NASMC_DELAY_AUTO || st->fw.delay <= s->rls_change_max_delay;
     if (e2 > threshold * threshold * var && qpq < s->rls_change_covariance && qq > 0.0 &&
-        st->fw.delay <= s->rls_change_max_delay) {
+        delay_trusted) {
         const double beta = (s->rls_change_covariance - qpq) / (qq * qq);
         double(*p)[P] = st->rls_cov[i];
         for (j = 0; j < P; ++j) {
