@@ -25,9 +25,11 @@ kinematic:                 # eq. (3), per-sample law r~ <- r~ - b tanh(k r~/b)
                            # model g of the others): a slower robot (theta1 > 0.5 s, a heavy load)
                            # scales them by sqrt(g / 0.2) as well (chosen on the sweep's seed 1)
   preview_gain: 0.5        # [-], in [0, 2], 0 = off: where the reference's velocity jumps by more in
-                           # one sample than the linear limit in effect allows (a corner, a stop), (3)
-                           # looks L = round(gain jump / (limit T0)) samples further on (at most the
-                           # samples given beyond the delay), at the pose the robot reaches holding its
+                           # one sample than the robot can follow (a corner, a stop), (3) looks
+                           # L = round(gain jump / step) samples further on, step = min(limit T0,
+                           # g (max_speed - |x|)) (a heavy robot, g small, with its command at max_speed
+                           # closes only g of that gap a sample; at most the samples given beyond the
+                           # delay), at the pose the robot reaches holding its
                            # predicted speeds: the turn starts before the corner; smooth paths keep L = 0.
                            # Chosen among 0, 0.3, 0.5, 0.7, 1.0 on the sweep's seeds 1, 3, 4: the NA-SMC's
                            # limit cycles fall by 39-44 %, fewest runs above 1.5x (README, "Corner preview")

@@ -156,7 +156,10 @@ typedef struct {
      * jumps faster than the linear limit in effect lets the robot follow
      * (a corner, a stop), (3) is evaluated L samples further on, at the
      * pose the robot would reach holding its predicted speeds, with
-     * L = round(preview_gain * jump / (accel_limit T0)), at most
+     * L = round(preview_gain * jump / step), step = min(accel_limit T0,
+     * g (max_speed - |x|)) the speed change the robot can make in a
+     * sample (g the law's g_hat or model g: a heavy robot with its command
+     * at max_speed closes only g of that gap a sample), at most
      * ref_count - 3 - d (the samples given beyond the delay: the reference
      * is never extrapolated for it, and the sweep's reach bound holds);
      * L then falls by at most one a sample.

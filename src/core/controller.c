@@ -460,13 +460,16 @@ static void roll_out(const nasmc_controller *c, const nasmc_law *law, int d,
 
 /* Corner preview: the samples L that (3) looks beyond the delay. The
  * reference's largest change of velocity in one sample, over the samples
- * given, against what the linear limit in effect lets the robot change in
- * one: a smooth path gives L = 0, a corner the robot needs several
- * samples for gives L > 0 from when it is in sight. L falls by one a
- * sample once the corner is passed, so x_ref does not jump mid-turn. */
-static int preview_steps(nasmc_controller *c, const nasmc_input *in, int d)
+ * given, against what the robot can change its speed by in one: the
+ * linear limit in effect, or less on a robot that even with the command
+ * at max_speed closes only g of that gap a sample (a heavy load). A
+ * smooth path gives L = 0, a corner the robot needs several samples for
+ * gives L > 0 from when it is in sight. L falls by one a sample once the
+ * corner is passed, so x_ref does not jump mid-turn. */
+static int preview_steps(nasmc_controller *c, const nasmc_law *law, const nasmc_input *in, int d)
 {
     const nasmc_settings *s = &c->settings;
+    double g[2], speed_step;
     const int n = in->ref_count >= 3 && in->ref_count <= NASMC_REF_SAMPLES ? in->ref_count : 3;
     const int most = n - 3 - d > 0 ? n - 3 - d : 0;
     double jump = 0.0, wanted;
@@ -478,7 +481,10 @@ static int preview_steps(nasmc_controller *c, const nasmc_input *in, int d)
             const double h = sqrt(dx * dx + dy * dy) / s->t0;
             if (h > jump) jump = h;
         }
-        wanted = s->kinematic_preview_gain * jump / (c->state.fw.accel_limit[0] * s->t0);
+        law->speed_gain(c, g);
+        speed_step =
+            fmin(c->state.fw.accel_limit[0] * s->t0, g[0] * (s->max_speed[0] - fabs(in->speed[0])));
+        wanted = speed_step > 1e-6 ? s->kinematic_preview_gain * jump / speed_step : most;
         steps = wanted < most ? (int)floor(wanted + 0.5) : most;
     }
     if (steps < c->state.preview_steps - 1) steps = c->state.preview_steps - 1;
@@ -514,7 +520,7 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
         ctx->v_meas_prev[i] = st->fw.applied[i];
     }
     roll_out(c, law, d, v, point, x_ahead, ctx->x_prev, ctx->v_prev);
-    lead = preview_steps(c, in, d);
+    lead = preview_steps(c, law, in, d);
     for (j = 0; j < lead; ++j) {
         point_step(s->a, s->t0, point, x_ahead, point_next);
         memcpy(point, point_next, sizeof(point));
