@@ -54,8 +54,8 @@ std::vector<Entry> loop_entries() {
            "speed-loop g = T0/theta1 the kinematic gains are for; a slower robot scales them down",
            [](nasmc_settings* s) { return &s->kinematic_design_gain; }),
       real("kinematic.preview_gain", 1, "-",
-           "corner preview: (3) looks round(gain * velocity jump / (accel limit T0)) samples "
-           "further; 0 = off",
+           "corner preview: (3) looks round(gain * velocity jump / step) samples further, step = "
+           "min(accel limit T0, g (max_speed - |x|)); 0 = off",
            [](nasmc_settings* s) { return &s->kinematic_preview_gain; }),
       real("kinematic.swing_backoff", 1, "-",
            "swing guard: factor on the kinematic gains each time x_ref swings between its "
