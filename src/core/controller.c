@@ -402,12 +402,12 @@ static void point_step(double a, double t0, const double p[3], const double x[2]
  * guard's factor, and scaled by the square root of the smallest of limit
  * in effect / design_accel and the law's g / design_gain, so the pose
  * loop stays slower than the robot. */
-static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, const nasmc_law *law)
+static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, const double g[2])
 {
     const nasmc_settings *s = &c->settings;
     nasmc_kinematic_params kin = s->kinematic;
     const double per_sample = nasmc_per_sample(s);
-    double ratio = 1.0, g[2];
+    double ratio = 1.0;
     int i;
     for (i = 0; i < 2; ++i) {
         kin.gain[i] = fmin(1.0, kin.gain[i] * per_sample) * c->state.kinematic_scale;
@@ -419,7 +419,6 @@ static nasmc_kinematic_params kinematic_in_effect(const nasmc_controller *c, con
     }
     /* a sluggish robot (a small g = T0/theta1, or a heavy load) needs a
      * slower pose loop too */
-    law->speed_gain(c, g);
     for (i = 0; i < 2; ++i) {
         const double r = g[i] / (s->kinematic_design_gain * per_sample);
         if (r < ratio) ratio = r;
@@ -466,10 +465,10 @@ static void roll_out(const nasmc_controller *c, const nasmc_law *law, int d,
  * smooth path gives L = 0, a corner the robot needs several samples for
  * gives L > 0 from when it is in sight. L falls by one a sample once the
  * corner is passed, so x_ref does not jump mid-turn. */
-static int preview_steps(nasmc_controller *c, const nasmc_law *law, const nasmc_input *in, int d)
+static int preview_steps(nasmc_controller *c, const nasmc_input *in, int d, const double g[2])
 {
     const nasmc_settings *s = &c->settings;
-    double g[2], speed_step;
+    double speed_step;
     const int n = in->ref_count >= 3 && in->ref_count <= NASMC_REF_SAMPLES ? in->ref_count : 3;
     const int most = n - 3 - d > 0 ? n - 3 - d : 0;
     double jump = 0.0, wanted;
@@ -481,7 +480,6 @@ static int preview_steps(nasmc_controller *c, const nasmc_law *law, const nasmc_
             const double h = sqrt(dx * dx + dy * dy) / s->t0;
             if (h > jump) jump = h;
         }
-        law->speed_gain(c, g);
         speed_step =
             fmin(c->state.fw.accel_limit[0] * s->t0, g[0] * (s->max_speed[0] - fabs(in->speed[0])));
         wanted = speed_step > 1e-6 ? s->kinematic_preview_gain * jump / speed_step : most;
@@ -501,10 +499,13 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
 {
     const nasmc_settings *s = &c->settings;
     const nasmc_state *st = &c->state;
-    const nasmc_kinematic_params kin = kinematic_in_effect(c, law);
-    double v[NASMC_MAX_DELAY_STEPS][2], point[3], point_next[3], r0[2], r1[2], r2[2];
+    double g[2], v[NASMC_MAX_DELAY_STEPS][2], point[3], point_next[3], r0[2], r1[2], r2[2];
+    nasmc_kinematic_params kin;
     const int d = nasmc_firmware_in_flight(c, v);
     int i, j, lead;
+    /* the law's g, for the pose loop's scale and the corner preview */
+    law->speed_gain(c, g);
+    kin = kinematic_in_effect(c, g);
     ctx->delay = d;
     point[0] = in->pose[0] + s->a * cos(in->pose[2]);
     point[1] = in->pose[1] + s->a * sin(in->pose[2]);
@@ -520,7 +521,7 @@ static void predict(nasmc_controller *c, const nasmc_law *law, const nasmc_input
         ctx->v_meas_prev[i] = st->fw.applied[i];
     }
     roll_out(c, law, d, v, point, x_ahead, ctx->x_prev, ctx->v_prev);
-    lead = preview_steps(c, law, in, d);
+    lead = preview_steps(c, in, d, g);
     for (j = 0; j < lead; ++j) {
         point_step(s->a, s->t0, point, x_ahead, point_next);
         memcpy(point, point_next, sizeof(point));
