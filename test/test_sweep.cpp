@@ -607,6 +607,60 @@ TEST(SweepAdaptation, AfterALoadStepGHatFindsTheNewRobot) {
   }
 }
 
+// The sweep's watch on g_hat: the oracle, told the robot at every step,
+// is at the robot's g = T0/theta before and after the load change; smc's
+// fixed nominal g against the robot's is lowest where the robot is
+// fastest; a g_hat held on g_min counts as on the floor for as long as
+// the robot's g is above twice that.
+TEST(SweepMeasures, GHatIsWatchedAgainstTheRobotThroughItsLoadChange) {
+  const nasmc::SweepCase c = nasmc::draw_sweep_case(1, 56);
+  const nasmc::Scenario scenario = nasmc::sweep_scenario(c, SweepMode::kTold);
+  SCOPED_TRACE(c.summary);
+  ASSERT_EQ(scenario.plant.load_change_count, 1);
+  const nasmc_load_change& load = scenario.plant.load_changes[0];
+  ASSERT_GT(load.time, nasmc::kSweepGHatFrom);
+  nasmc_theta loaded = scenario.plant.theta;
+  for (int j = 0; j < 6; ++j) loaded.theta[j] *= load.theta_scale[j];
+  double g_before[2], g_after[2], g_nominal[2];
+  const nasmc_kappa k_before = nasmc_kappa_from_theta(&scenario.plant.theta, scenario.sample_time);
+  const nasmc_kappa k_after = nasmc_kappa_from_theta(&loaded, scenario.sample_time);
+  nasmc_dynamics_g(&k_before, g_before);
+  nasmc_dynamics_g(&k_after, g_after);
+  const nasmc_settings smc = nasmc::settings_for_scenario(scenario, "", NASMC_SMC);
+  const nasmc_kappa k_nominal = nasmc_kappa_from_theta(&smc.nominal_theta, scenario.sample_time);
+  nasmc_dynamics_g(&k_nominal, g_nominal);
+
+  const nasmc::SweepRun oracle = nasmc::run_sweep(scenario, NASMC_ORACLE);
+  const nasmc::SweepRun peer = nasmc::run_sweep(scenario, smc);
+  for (int i = 0; i < 2; ++i) {
+    SCOPED_TRACE(i);
+    ASSERT_NE(g_before[i], g_after[i]);
+    EXPECT_NEAR(oracle.min_g_hat_ratio[i], 1.0, 1e-9);
+    const double lowest = std::min(g_nominal[i] / g_before[i], g_nominal[i] / g_after[i]);
+    EXPECT_NEAR(peer.min_g_hat_ratio[i], lowest, 1e-9 * lowest);
+    EXPECT_EQ(oracle.g_hat_on_floor_s[i], 0.0);
+  }
+
+  // g_hat held at g_min: the gradient law with gamma_g = 0 never moves it
+  nasmc_settings held = nasmc::settings_for_scenario(scenario, "", NASMC_NASMC);
+  held.adaptation_law = NASMC_LAW_GRADIENT;
+  held.gamma_g = 0.0;
+  const double g_min = nasmc_settings_g_min(&held);
+  held.g_init[0] = held.g_init[1] = g_min;
+  const nasmc::SweepRun floor = nasmc::run_sweep(scenario, held);
+  for (int i = 0; i < 2; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_NEAR(floor.min_g_hat_ratio[i], g_min / std::max(g_before[i], g_after[i]), 1e-9);
+    // every sample from kSweepGHatFrom on, while the robot is above 2 g_min
+    double expected = 0;
+    if (g_before[i] > nasmc::kSweepGHatCollapse * g_min)
+      expected += load.time - nasmc::kSweepGHatFrom;
+    if (g_after[i] > nasmc::kSweepGHatCollapse * g_min) expected += scenario.duration - load.time;
+    EXPECT_GT(expected, 0.0);
+    EXPECT_NEAR(floor.g_hat_on_floor_s[i], expected, 1.5 * scenario.sample_time);
+  }
+}
+
 // Not told, a firmware limit between the floor and the default shows
 // only at the ends of the path's ramps, a sample or two each: seed 1 case
 // 112 (a 2.94 m pentagon at 0.244 m/s, 0.382 m/s^2 on a Pioneer 3DX) kept

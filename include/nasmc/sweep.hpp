@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,13 @@ constexpr double kSweepWithinM = 0.02;     // "on the path": within 20 mm
 // A run that is within kSweepWithinM for less than this share of the time
 // after settle does not converge to the path: a limit cycle or worse.
 constexpr double kSweepLimitCycleShare = 0.4;
+// g_hat against the robot's g = T0/theta is watched from this time on [s]
+// (the first seconds bring it down from g_init); a channel is on the floor
+// while g_hat <= kSweepGHatOnFloor g_min although the robot's g is above
+// kSweepGHatCollapse g_min.
+constexpr double kSweepGHatFrom = 10.0;
+constexpr double kSweepGHatOnFloor = 1.1;
+constexpr double kSweepGHatCollapse = 2.0;
 
 // How far ahead a controller sees the path: nasmc_input.ref holds r_ref(k)
 // to r_ref(k + kSweepSamplesAhead).
@@ -108,6 +116,12 @@ struct SweepRun {
   double max_reference_lag = 0;          // governor [s]
   int final_delay_steps = 0;             // delay in effect at the end
   double final_accel_limit[2] = {0, 0};  // acceleration limit in effect at the end
+  // from kSweepGHatFrom on: the lowest g_hat / g (the law's g_hat, or its
+  // model's g; none before: infinite, null in JSON) and the time g_hat
+  // spent on the floor (above)
+  double min_g_hat_ratio[2] = {std::numeric_limits<double>::infinity(),
+                               std::numeric_limits<double>::infinity()};
+  double g_hat_on_floor_s[2] = {0, 0};
 };
 
 // config_path "" is config/nasmc.yaml. Throws ConfigError.

@@ -245,15 +245,28 @@ Scenario sweep_scenario(const SweepCase& c, SweepMode mode) {
 
 namespace {
 
+// theta in effect at `time`: the base, or the last load change by then.
+nasmc_theta theta_at(const nasmc_plant_settings& p, double time) {
+  nasmc_theta theta = p.theta;
+  for (int i = 0; i < p.load_change_count; ++i)
+    if (p.load_changes[i].time <= time + 1e-9)
+      for (int j = 0; j < 6; ++j)
+        theta.theta[j] = p.theta.theta[j] * p.load_changes[i].theta_scale[j];
+  return theta;
+}
+
 // Counts what run_closed_loop's metrics do not: time within 20 mm after
-// settle, commands faster than the controller's own rate limit, and what
-// the controller ended up believing about the robot.
+// settle, commands faster than the controller's own rate limit, what the
+// controller ended up believing about the robot, and how low its g_hat went
+// against the robot's g = T0/theta (after the load changes).
 class SweepObserver : public StepObserver {
  public:
   SweepObserver(const Scenario& sc, const nasmc_settings& s)
       : settle_(sc.settle_time - 0.5 * sc.sample_time),
         max_step_{s.max_accel[0] * s.t0, s.max_accel[1] * s.t0},
-        max_speed_{s.max_speed[0], s.max_speed[1]} {}
+        max_speed_{s.max_speed[0], s.max_speed[1]},
+        plant_(sc.plant),
+        g_min_(nasmc_settings_g_min(&s)) {}
 
   void on_step(const StepRecord& r) override {
     const nasmc_output& o = r.output;
@@ -275,6 +288,16 @@ class SweepObserver : public StepObserver {
       if (r.position_error <= kSweepWithinM) ++within_;
     }
     run.max_reference_lag = std::max(run.max_reference_lag, o.reference_lag);
+    if (r.time >= kSweepGHatFrom - 0.5 * plant_.t0) {
+      const nasmc_theta theta = theta_at(plant_, r.time);
+      for (int i = 0; i < 2; ++i) {
+        const double g = plant_.t0 / theta.theta[i];
+        if (!std::isfinite(o.g_hat[i]) || !(g > 0)) continue;
+        run.min_g_hat_ratio[i] = std::min(run.min_g_hat_ratio[i], o.g_hat[i] / g);
+        if (g > kSweepGHatCollapse * g_min_ && o.g_hat[i] <= kSweepGHatOnFloor * g_min_)
+          run.g_hat_on_floor_s[i] += plant_.t0;
+      }
+    }
     run.final_delay_steps = o.delay_steps;
     run.final_accel_limit[0] = o.accel_limit[0];
     run.final_accel_limit[1] = o.accel_limit[1];
@@ -288,6 +311,8 @@ class SweepObserver : public StepObserver {
   double max_step_[2], max_speed_[2];
   double u_prev_[2] = {0, 0};
   long after_ = 0, within_ = 0;
+  nasmc_plant_settings plant_;
+  double g_min_;
 };
 
 }  // namespace
@@ -308,16 +333,6 @@ SweepRun run_sweep(const Scenario& scenario, const nasmc_settings& s) {
 }
 
 namespace {
-
-// theta in effect at `time`: the base, or the last load change by then.
-nasmc_theta theta_at(const nasmc_plant_settings& p, double time) {
-  nasmc_theta theta = p.theta;
-  for (int i = 0; i < p.load_change_count; ++i)
-    if (p.load_changes[i].time <= time + 1e-9)
-      for (int j = 0; j < 6; ++j)
-        theta.theta[j] = p.theta.theta[j] * p.load_changes[i].theta_scale[j];
-  return theta;
-}
 
 // The most |cos x| and |sin x| reach for x within h of beta.
 double most_cos(double beta, double h) {

@@ -134,7 +134,9 @@ std::string run_json(const nasmc::SweepRun& r) {
      << ", \"total_variation\": " << num(m.control_total_variation)
      << ", \"max_reference_lag_s\": " << num(r.max_reference_lag)
      << ", \"final_delay_steps\": " << r.final_delay_steps
-     << ", \"final_accel_limit\": " << list(r.final_accel_limit, 2) << "}";
+     << ", \"final_accel_limit\": " << list(r.final_accel_limit, 2)
+     << ", \"min_g_hat_ratio\": " << list(r.min_g_hat_ratio, 2)
+     << ", \"g_hat_on_floor_s\": " << list(r.g_hat_on_floor_s, 2) << "}";
   return os.str();
 }
 
