@@ -674,6 +674,7 @@ bool ControllerNode::check_time_jump(const ros::Time& now) {
     have_odometry_ = false;
     last_verdict_ = OdometryVerdict::kAccepted;
     last_step_stamp_ = -1;
+    step_timing_.reset();
     resume_pending_ = true;
     if (!stopped_by_supervisor_) supervisor_.rearm();  // its timers are of the old timeline
   }
@@ -821,7 +822,13 @@ void ControllerNode::control_period() {
   if (latest_used_) in.freeze_adaptation = 1;
   // The robot has been sent zero since the last step: the rate limit ramps
   // from there and no weight update is taken with the stale regressors.
-  if (resume_pending_) nasmc_controller_notify_stopped(&controller_);
+  if (resume_pending_) {
+    nasmc_controller_notify_stopped(&controller_);
+    step_timing_.reset();
+  }
+  if (!step_timing_.on_step(latest_.stamp, now.toSec(), controller_.settings.t0,
+                            controller_.state.fw.delay))
+    in.freeze_adaptation = 1;
 
   nasmc_output out;
   const double step_start_wall = wall_now();
@@ -1068,6 +1075,10 @@ void ControllerNode::log_timing_summary() const {
       1e3 * controller_.settings.t0, odometry_period_.summary_ms().c_str(),
       static_cast<unsigned long long>(odometry_skipped_),
       static_cast<unsigned long long>(odometry_reused_));
+  ROS_INFO(
+      "steps out of turn (a sample skipped; a command sent half a period early or "
+      "late, with the d + 1 steps after it), learning held: %llu",
+      step_timing_.held_steps());
   ROS_INFO(
       "odometry rejected: %llu non-finite, %llu backwards; guarded "
       "commands: %llu; ROS time jumped backwards %llu times",

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """nasmc_node's /diagnostics with the simulated robot (pioneer_sim_node as
-RosAria, owning /clock at 10x).
+RosAria, owning /clock at 5x).
 
 Normal tracking of the disturbed pentagon: every nasmc_node status OK, the
 hardware_id the driver's namespace, each expected status present. Odometry
@@ -56,9 +56,13 @@ class Diagnostics(unittest.TestCase):
         return [r for t, r in self.since(since) if name in r and r[name].level == level][0]
 
     def test_levels(self):
+        # 5x, not 10x: "all OK" includes the adaptation status, and on a
+        # busy machine a 10x robot gets its commands a packet late often
+        # enough that the first corner teaches g_hat_angular down to g_min
+        # (the warning is right then; the robot of this test is not slow).
         sim = faultlib.start_simulator('RosAria', {
             'scenario_file': SCENARIO, 'publish_clock': True,
-            'real_time_factor': 10.0})
+            'real_time_factor': 5.0})
         node = faultlib.start_controller(
             remaps={'odom': '/RosAria/pose', 'cmd_vel': '/RosAria/cmd_vel'})
         try:
