@@ -666,6 +666,28 @@ TEST(SweepMeasures, GHatIsWatchedAgainstTheRobotThroughItsLoadChange) {
 // 112 (a 2.94 m pentagon at 0.244 m/s, 0.382 m/s^2 on a Pioneer 3DX) kept
 // 1.0 m/s^2 for all of its 150 s when the closing test had to hold five
 // samples in a row.
+// Fitted under a wrong delay, the robot looks weaker than it is: on this
+// slow figure eight the estimate holds its initial 1 for 28 s on a robot of
+// delay 0, and the load step at 24 s takes g_hat_linear to g_min. When the
+// estimate moves, g_hat's entry of P goes back to p0 (below 2 g_min), and
+// the NA-SMC tracks as its peers do (11.2 s on the floor and 2.4 mm; before
+// that reset 30.7 s and 9.2 mm, against smc's 3.4).
+TEST(SweepAdaptation, AGHatTaughtUnderAWrongDelayMovesAgainWhenTheEstimateDoes) {
+  const nasmc::SweepCase c = nasmc::draw_sweep_case(17, 210);
+  const nasmc::Scenario scenario = nasmc::sweep_scenario(c, SweepMode::kNotTold);
+  SCOPED_TRACE(c.summary);
+  ASSERT_EQ(scenario.plant.delay_steps, 0);
+  const nasmc::SweepRun na = nasmc::run_sweep(scenario, NASMC_NASMC);
+  const nasmc::SweepRun smc = nasmc::run_sweep(scenario, NASMC_SMC);
+  std::printf("[ measured ] g_hat_linear on g_min %.1f s; RMS %.2f mm, smc %.2f mm\n",
+              na.g_hat_on_floor_s[0], 1e3 * na.metrics.rms_position_error_after_settle_m,
+              1e3 * smc.metrics.rms_position_error_after_settle_m);
+  EXPECT_EQ(na.final_delay_steps, 0);
+  EXPECT_LT(na.g_hat_on_floor_s[0], 15.0);
+  EXPECT_LT(na.metrics.rms_position_error_after_settle_m,
+            1.1 * smc.metrics.rms_position_error_after_settle_m);
+}
+
 TEST(SweepFirmware, AnUntoldLimitIsFoundAtTheEndsOfRamps) {
   const nasmc::SweepCase c = nasmc::draw_sweep_case(1, 112);
   const nasmc::SweepRun r =

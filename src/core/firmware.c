@@ -576,6 +576,13 @@ static void estimate_delay(nasmc_controller *c)
         /* the regressors of the old delay are wrong for a few samples */
         for (i = 0; i < 2; ++i)
             if (fw->quiet[i] < best + 2) fw->quiet[i] = best + 2;
+        /* a g_hat the old delay taught down (the robot looked weaker) may
+         * move again as at the start */
+        for (i = 0; i < 2; ++i) {
+            double *pg = &c->state.rls_cov[i][NASMC_RLS_PARAMS - 1][NASMC_RLS_PARAMS - 1];
+            if (c->state.w_g[i] < 2.0 * nasmc_settings_g_min(s) && *pg < s->rls_initial_covariance)
+                *pg = s->rls_initial_covariance;
+        }
     }
 }
 
