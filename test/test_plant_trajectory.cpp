@@ -110,6 +110,43 @@ TEST(Plant, FollowsEquationsTwoAndOneWithoutDisturbance) {
   }
 }
 
+// A sample longer than twice the robot's time constant: one explicit step
+// of (2) would flip the sign of w and grow it (1 - 0.2 * 0.9866 / 0.0975 =
+// -1.02 for a Pioneer 2 without computer, theta2 x0.71). In steps of 0.1 s
+// the speed decays to the command without changing sign, as the robot's
+// lag does, and the sample is two of the one-step model at T0 / 2.
+TEST(Plant, LongSampleTimesIntegrateInSubsteps) {
+  EXPECT_EQ(1, nasmc_plant_substeps(0.05));
+  EXPECT_EQ(1, nasmc_plant_substeps(0.1));
+  EXPECT_EQ(2, nasmc_plant_substeps(0.2));
+  EXPECT_EQ(3, nasmc_plant_substeps(0.25));
+  nasmc_plant_settings s;
+  nasmc_plant_settings_default(&s);
+  s.theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITHOUT_COMPUTER);
+  s.theta.theta[1] *= 0.71;
+  s.t0 = 0.2;
+  s.max_accel[0] = s.max_accel[1] = 100.0;
+  ASSERT_LT(1.0 - s.t0 * s.theta.theta[5] / s.theta.theta[1], -1.0);
+  nasmc_plant p = make_plant(s);
+  EXPECT_EQ(2, p.substeps);
+  p.speed[1] = 1.0;
+  const Eigen::VectorXd kappa = nasmc_ref::kappa_from_theta(to_vec(s.theta.theta, 6), 0.1);
+  Eigen::VectorXd speed(2);
+  speed << 0.0, 1.0;
+  double previous = p.speed[1];
+  for (int k = 0; k < 750; ++k) {
+    const double cmd[2] = {0.0, 0.0};
+    nasmc_plant_step(&p, cmd);
+    for (int j = 0; j < 2; ++j)
+      speed = nasmc_ref::dynamics_step(kappa, speed, to_vec(cmd, 2), Eigen::VectorXd());
+    ASSERT_NEAR(p.speed[1], speed(1), 1e-12) << k;
+    ASSERT_GE(p.speed[1], 0.0) << k;
+    ASSERT_LE(p.speed[1], previous) << k;
+    previous = p.speed[1];
+  }
+  EXPECT_LT(previous, 1e-6);
+}
+
 TEST(Plant, PoseFromNewSpeedMovesWithTheSpeedOfTheSameSample) {
   nasmc_plant_settings s;
   nasmc_plant_settings_default(&s);

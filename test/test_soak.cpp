@@ -51,7 +51,7 @@ double norm(const double* w, int n) {
 // 10^7 steps sets the current theta directly, as its own schedule would.
 void set_load(nasmc_plant* p, const double scale[6]) {
   for (int j = 0; j < 6; ++j) p->theta_now.theta[j] = p->settings.theta.theta[j] * scale[j];
-  p->kappa_now = nasmc_kappa_from_theta(&p->theta_now, p->settings.t0);
+  p->kappa_now = nasmc_kappa_from_theta(&p->theta_now, p->settings.t0 / p->substeps);
 }
 
 struct Decile {

@@ -27,6 +27,11 @@ extern "C" {
 
 #define NASMC_PLANT_MAX_DELAY 32
 #define NASMC_PLANT_MAX_LOAD_CHANGES 16
+/* Eq. (2) is integrated in steps of at most this [s] within a sample: an
+ * explicit step longer than twice a robot's time constant diverges by
+ * itself (a light Pioneer 2, theta2 / theta6 = 0.1 s under a lighter load,
+ * at T0 = 0.2 s: w(k+1) = -1.02 w(k)). T0 <= 0.1 s is one step. */
+#define NASMC_PLANT_MAX_SUBSTEP 0.1
 
 typedef struct {
     double time;           /* [s] from the start */
@@ -62,7 +67,8 @@ typedef struct {
     double queue[NASMC_PLANT_MAX_DELAY + 1][2];
     int queue_head;
     nasmc_theta theta_now; /* theta after load changes */
-    nasmc_kappa kappa_now;
+    nasmc_kappa kappa_now; /* of theta_now at the substep T0 / substeps */
+    int substeps;          /* eq. (2) steps per sample */
     int next_load_change;
     uint64_t step;
     uint64_t rng;
@@ -86,6 +92,10 @@ void nasmc_plant_measure(nasmc_plant *p, nasmc_odometry *odom);
 
 /* Simulated time of the current sample [s]. */
 double nasmc_plant_time(const nasmc_plant *p);
+
+/* Steps of eq. (2) per sample at sample time t0: ceil(t0 /
+ * NASMC_PLANT_MAX_SUBSTEP), at least 1. */
+int nasmc_plant_substeps(double t0);
 
 /* Seeded generator shared by the plant and the weight initialisation:
  * splitmix64, uniform in [0, 1) and standard normal (Box-Muller). */

@@ -26,6 +26,13 @@ double nasmc_rng_normal(uint64_t *state)
     return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
 }
 
+int nasmc_plant_substeps(double t0)
+{
+    const double n = ceil(t0 / NASMC_PLANT_MAX_SUBSTEP - 1e-9);
+    if (!(n > 1.0)) return 1;
+    return n < 1e6 ? (int)n : 1000000;
+}
+
 void nasmc_plant_settings_default(nasmc_plant_settings *s)
 {
     memset(s, 0, sizeof(*s));
@@ -96,7 +103,8 @@ int nasmc_plant_init(nasmc_plant *p, const nasmc_plant_settings *s, char *messag
     p->settings = *s;
     nasmc_base_to_control_point(s->initial_pose, s->a, p->point);
     p->theta_now = s->theta;
-    p->kappa_now = nasmc_kappa_from_theta(&s->theta, s->t0);
+    p->substeps = nasmc_plant_substeps(s->t0);
+    p->kappa_now = nasmc_kappa_from_theta(&s->theta, s->t0 / p->substeps);
     p->rng = s->seed;
     return 0;
 }
@@ -115,7 +123,7 @@ static void apply_load_changes(nasmc_plant *p)
         const nasmc_load_change *lc = &s->load_changes[p->next_load_change];
         int j;
         for (j = 0; j < 6; ++j) p->theta_now.theta[j] = s->theta.theta[j] * lc->theta_scale[j];
-        p->kappa_now = nasmc_kappa_from_theta(&p->theta_now, s->t0);
+        p->kappa_now = nasmc_kappa_from_theta(&p->theta_now, s->t0 / p->substeps);
         p->next_load_change++;
     }
 }
@@ -125,7 +133,7 @@ void nasmc_plant_step(nasmc_plant *p, const double command[2])
     const nasmc_plant_settings *s = &p->settings;
     const int n = s->delay_steps + 1;
     double cmd[2], dx[2], dr[2], speed_next[2], point_next[3];
-    int i;
+    int i, j;
 
     /* 1. transport delay, then the firmware's clamps */
     p->queue[p->queue_head][0] = isfinite(command[0]) ? command[0] : 0.0;
@@ -153,12 +161,17 @@ void nasmc_plant_step(nasmc_plant *p, const double command[2])
         if (s->speed_noise_std[i] > 0.0) dx[i] += s->speed_noise_std[i] * nasmc_rng_normal(&p->rng);
         dr[i] = s->slip_std > 0.0 ? s->slip_std * nasmc_rng_normal(&p->rng) : 0.0;
     }
-    nasmc_dynamics_step(&p->kappa_now, p->speed, p->applied, dx, speed_next);
-    nasmc_kinematics_step(p->point, s->pose_from_new_speed ? speed_next : p->speed, s->a, s->t0, dr,
-                          point_next);
-    memcpy(p->point, point_next, sizeof(point_next));
-    p->speed[0] = speed_next[0];
-    p->speed[1] = speed_next[1];
+    /* the sample's disturbances enter once, with its last substep */
+    for (j = 1; j <= p->substeps; ++j) {
+        const int last = j == p->substeps;
+        const double zero[2] = {0.0, 0.0};
+        nasmc_dynamics_step(&p->kappa_now, p->speed, p->applied, last ? dx : zero, speed_next);
+        nasmc_kinematics_step(p->point, s->pose_from_new_speed ? speed_next : p->speed, s->a,
+                              s->t0 / p->substeps, last ? dr : zero, point_next);
+        memcpy(p->point, point_next, sizeof(point_next));
+        p->speed[0] = speed_next[0];
+        p->speed[1] = speed_next[1];
+    }
     p->step++;
 }
 
