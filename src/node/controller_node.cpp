@@ -826,9 +826,7 @@ void ControllerNode::control_period() {
     nasmc_controller_notify_stopped(&controller_);
     step_timing_.reset();
   }
-  if (!step_timing_.on_step(latest_.stamp, now.toSec(), controller_.settings.t0,
-                            controller_.state.fw.delay))
-    in.freeze_adaptation = 1;
+  if (!step_timing_.on_step(latest_.stamp, controller_.settings.t0)) in.freeze_adaptation = 1;
 
   nasmc_output out;
   const double step_start_wall = wall_now();
@@ -1075,10 +1073,7 @@ void ControllerNode::log_timing_summary() const {
       1e3 * controller_.settings.t0, odometry_period_.summary_ms().c_str(),
       static_cast<unsigned long long>(odometry_skipped_),
       static_cast<unsigned long long>(odometry_reused_));
-  ROS_INFO(
-      "steps out of turn (a sample skipped; a command sent half a period early or "
-      "late, with the d + 1 steps after it), learning held: %llu",
-      step_timing_.held_steps());
+  ROS_INFO("steps after a skipped odometry sample, learning held: %llu", step_timing_.held_steps());
   ROS_INFO(
       "odometry rejected: %llu non-finite, %llu backwards; guarded "
       "commands: %llu; ROS time jumped backwards %llu times",

@@ -218,7 +218,7 @@ class ControllerNode {
   bool resume_pending_ = true;      // next step starts from a zero command
   ReferenceClock reference_clock_;  // tau: where r_ref is evaluated
   double last_step_stamp_ = -1;
-  StepTimingGuard step_timing_;  // steps taken out of turn teach nothing
+  StepTimingGuard step_timing_;  // a step after a skipped sample teaches nothing
   uint64_t guarded_commands_ = 0;
   // The last travelled_path_max poses, a ring allocated (and touched) at
   // start, copied in order into travelled_ (its capacity reserved then too)

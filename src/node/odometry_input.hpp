@@ -40,40 +40,28 @@ inline bool odometry_is_stale(double sample_stamp, double now, double timeout) {
   return !(now - sample_stamp <= timeout);
 }
 
-// Whether a step may teach the networks, judged from timing alone. The
-// core's one-step model holds only for odometry one period after the last
-// step's (with one skipped, x(k) holds two periods of response) and for
-// commands sent one period apart: a command sent half a period out of turn
-// (a loaded computer, a stalled timer) reaches the firmware a packet early or
-// late, and the speeds that answer it, d + 1 samples on, read as a robot with
-// a weaker g (the fit took the angular g_hat to g_min that way).
+// Whether a step may teach the networks, judged from the odometry stamps:
+// the core's one-step model holds only for odometry one period after the
+// last step's. With one skipped (a loaded computer, a timer whose phase
+// crossed the packets), x(k) holds two periods of response to one command
+// and reads as a robot with a larger g. The stamps alone decide: two nodes
+// fed the same odometry learn alike (the time a command leaves at would not
+// do: under simulated time it depends on when /clock arrives).
 class StepTimingGuard {
  public:
-  // One step: stamp of the odometry it uses, time its command is sent [s],
-  // sample time, the core's delay in effect [samples]. True: may teach.
-  bool on_step(double stamp, double sent, double t0, int delay) {
+  // One step: stamp of the odometry it uses [s], sample time. True: may teach.
+  bool on_step(double stamp, double t0) {
     const bool skipped = last_stamp_ >= 0 && stamp - last_stamp_ > 1.5 * t0;
-    if (last_sent_ >= 0 && std::fabs(sent - last_sent_ - t0) > 0.5 * t0) {
-      const int span = (delay > 0 ? delay : 0) + 2;
-      if (hold_ < span) hold_ = span;
-    }
     last_stamp_ = stamp;
-    last_sent_ = sent;
-    const bool held = hold_ > 0;
-    if (held) --hold_;
-    if (held || skipped) ++held_steps_;
-    return !(held || skipped);
+    if (skipped) ++held_steps_;
+    return !skipped;
   }
   // After a stop or a jump of time: the next step starts a new record.
-  void reset() {
-    last_stamp_ = last_sent_ = -1;
-    hold_ = 0;
-  }
+  void reset() { last_stamp_ = -1; }
   unsigned long long held_steps() const { return held_steps_; }
 
  private:
-  double last_stamp_ = -1, last_sent_ = -1;
-  int hold_ = 0;
+  double last_stamp_ = -1;
   unsigned long long held_steps_ = 0;
 };
 

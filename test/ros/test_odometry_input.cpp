@@ -102,43 +102,28 @@ TEST(OdometryInput, Staleness) {
 
 TEST(StepTimingGuard, RegularStepsTeach) {
   nasmc_node::StepTimingGuard guard;
-  for (int k = 0; k < 50; ++k)
-    EXPECT_TRUE(guard.on_step(0.1 * k, 0.1 * k + 0.03, 0.1, 2)) << "step " << k;
+  for (int k = 0; k < 50; ++k) EXPECT_TRUE(guard.on_step(0.1 * k, 0.1)) << "step " << k;
   EXPECT_EQ(0u, guard.held_steps());
 }
 
 TEST(StepTimingGuard, ASkippedSampleHoldsThatStepOnly) {
   nasmc_node::StepTimingGuard guard;
-  for (int k = 0; k < 5; ++k) ASSERT_TRUE(guard.on_step(0.1 * k, 0.1 * k + 0.01, 0.1, 1));
-  // the step of k = 5 sees the sample of k = 6 (one skipped), sent on time
-  EXPECT_FALSE(guard.on_step(0.6, 0.51, 0.1, 1));
-  EXPECT_TRUE(guard.on_step(0.7, 0.61, 0.1, 1));
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(guard.on_step(0.1 * k, 0.1));
+  // the step after k = 4 sees the sample of k = 6: one skipped
+  EXPECT_FALSE(guard.on_step(0.6, 0.1));
+  EXPECT_TRUE(guard.on_step(0.7, 0.1));
+  // odometry stamped with a little jitter is not a skip
+  EXPECT_TRUE(guard.on_step(0.81, 0.1));
+  EXPECT_TRUE(guard.on_step(0.9, 0.1));
   EXPECT_EQ(1u, guard.held_steps());
-}
-
-TEST(StepTimingGuard, ACommandOutOfTurnHoldsTheStepsThatAnswerIt) {
-  for (int delay = 0; delay <= 3; ++delay) {
-    nasmc_node::StepTimingGuard guard;
-    for (int k = 0; k < 5; ++k) ASSERT_TRUE(guard.on_step(0.1 * k, 0.1 * k + 0.01, 0.1, delay));
-    // step 5 sent 60 ms late (a stalled timer), from the sample of its period
-    int held = !guard.on_step(0.5, 0.57, 0.1, delay), k;
-    // step 6 goes out 0.04 s after it, early against step 5's command:
-    // held until the speeds d + 1 samples after step 6 have come
-    for (k = 6; k < 15; ++k) {
-      const bool teaches = guard.on_step(0.1 * k, 0.1 * k + 0.01, 0.1, delay);
-      if (!teaches) ++held;
-      EXPECT_EQ(k >= 8 + delay, teaches) << "delay " << delay << " step " << k;
-    }
-    EXPECT_EQ(delay + 3, held);
-    EXPECT_EQ(static_cast<unsigned long long>(delay + 3), guard.held_steps());
-  }
 }
 
 TEST(StepTimingGuard, ResetForgetsTheLastStep) {
   nasmc_node::StepTimingGuard guard;
-  ASSERT_TRUE(guard.on_step(1.0, 1.01, 0.1, 1));
+  ASSERT_TRUE(guard.on_step(1.0, 0.1));
   guard.reset();
-  // after a stop the next step comes seconds later: not out of turn
-  EXPECT_TRUE(guard.on_step(9.0, 9.01, 0.1, 1));
-  EXPECT_TRUE(guard.on_step(9.1, 9.11, 0.1, 1));
+  // after a stop the next step comes seconds later: not a skip
+  EXPECT_TRUE(guard.on_step(9.0, 0.1));
+  EXPECT_TRUE(guard.on_step(9.1, 0.1));
+  EXPECT_EQ(0u, guard.held_steps());
 }
