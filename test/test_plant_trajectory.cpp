@@ -120,6 +120,7 @@ TEST(Plant, LongSampleTimesIntegrateInSubsteps) {
   EXPECT_EQ(1, nasmc_plant_substeps(0.1));
   EXPECT_EQ(2, nasmc_plant_substeps(0.2));
   EXPECT_EQ(3, nasmc_plant_substeps(0.25));
+  EXPECT_EQ(NASMC_PLANT_MAX_SUBSTEPS, nasmc_plant_substeps(1e6));
   nasmc_plant_settings s;
   nasmc_plant_settings_default(&s);
   s.theta = *nasmc_robot_theta(NASMC_ROBOT_P2_WITHOUT_COMPUTER);

@@ -260,7 +260,8 @@ typedef struct {
      * the longer the delay, the less sure its estimate; a configured
      * delay_steps is trusted at any length. When the delay estimate
      * moves, a g_hat_i below 2 g_min (taught under the wrong delay) gets
-     * its entry of P_i back to at least rls_initial_covariance too. */
+     * its entry of P_i back to at least rls_initial_covariance too (as
+     * far as rls_max_trace leaves room). */
     double rls_change_threshold[2]; /* [-], 0 (off) or in [1, 1e3] */
     double rls_change_covariance;   /* [-], in (0, 1e3] */
     double rls_change_max_delay;    /* [samples], in [0, NASMC_MAX_DELAY_STEPS] */

@@ -32,6 +32,9 @@ extern "C" {
  * itself (a light Pioneer 2, theta2 / theta6 = 0.1 s under a lighter load,
  * at T0 = 0.2 s: w(k+1) = -1.02 w(k)). T0 <= 0.1 s is one step. */
 #define NASMC_PLANT_MAX_SUBSTEP 0.1
+/* ... and in at most this many: a sample time beyond 10 s (no robot's) is
+ * integrated in coarser steps rather than in unbounded time. */
+#define NASMC_PLANT_MAX_SUBSTEPS 100
 
 typedef struct {
     double time;           /* [s] from the start */
@@ -94,7 +97,7 @@ void nasmc_plant_measure(nasmc_plant *p, nasmc_odometry *odom);
 double nasmc_plant_time(const nasmc_plant *p);
 
 /* Steps of eq. (2) per sample at sample time t0: ceil(t0 /
- * NASMC_PLANT_MAX_SUBSTEP), at least 1. */
+ * NASMC_PLANT_MAX_SUBSTEP), at least 1, at most NASMC_PLANT_MAX_SUBSTEPS. */
 int nasmc_plant_substeps(double t0);
 
 /* Seeded generator shared by the plant and the weight initialisation:

@@ -579,9 +579,15 @@ static void estimate_delay(nasmc_controller *c)
         /* a g_hat the old delay taught down (the robot looked weaker) may
          * move again as at the start */
         for (i = 0; i < 2; ++i) {
-            double *pg = &c->state.rls_cov[i][NASMC_RLS_PARAMS - 1][NASMC_RLS_PARAMS - 1];
-            if (c->state.w_g[i] < 2.0 * nasmc_settings_g_min(s) && *pg < s->rls_initial_covariance)
-                *pg = s->rls_initial_covariance;
+            double(*p)[NASMC_RLS_PARAMS] = c->state.rls_cov[i];
+            double *pg = &p[NASMC_RLS_PARAMS - 1][NASMC_RLS_PARAMS - 1];
+            double trace = 0.0, raise = s->rls_initial_covariance - *pg;
+            int j;
+            if (!(c->state.w_g[i] < 2.0 * nasmc_settings_g_min(s)) || !(raise > 0.0)) continue;
+            /* within the cap on trace(P) that the fit keeps */
+            for (j = 0; j < NASMC_RLS_PARAMS; ++j) trace += p[j][j];
+            if (raise > s->rls_max_trace - trace) raise = s->rls_max_trace - trace;
+            if (raise > 0.0) *pg += raise;
         }
     }
 }

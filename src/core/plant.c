@@ -30,7 +30,7 @@ int nasmc_plant_substeps(double t0)
 {
     const double n = ceil(t0 / NASMC_PLANT_MAX_SUBSTEP - 1e-9);
     if (!(n > 1.0)) return 1;
-    return n < 1e6 ? (int)n : 1000000;
+    return n < NASMC_PLANT_MAX_SUBSTEPS ? (int)n : NASMC_PLANT_MAX_SUBSTEPS;
 }
 
 void nasmc_plant_settings_default(nasmc_plant_settings *s)
