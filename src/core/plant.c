@@ -164,10 +164,9 @@ void nasmc_plant_step(nasmc_plant *p, const double command[2])
     /* the sample's disturbances enter once, with its last substep */
     for (j = 1; j <= p->substeps; ++j) {
         const int last = j == p->substeps;
-        const double zero[2] = {0.0, 0.0};
-        nasmc_dynamics_step(&p->kappa_now, p->speed, p->applied, last ? dx : zero, speed_next);
+        nasmc_dynamics_step(&p->kappa_now, p->speed, p->applied, last ? dx : NULL, speed_next);
         nasmc_kinematics_step(p->point, s->pose_from_new_speed ? speed_next : p->speed, s->a,
-                              s->t0 / p->substeps, last ? dr : zero, point_next);
+                              s->t0 / p->substeps, last ? dr : NULL, point_next);
         memcpy(p->point, point_next, sizeof(point_next));
         p->speed[0] = speed_next[0];
         p->speed[1] = speed_next[1];

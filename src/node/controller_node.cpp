@@ -674,7 +674,6 @@ bool ControllerNode::check_time_jump(const ros::Time& now) {
     have_odometry_ = false;
     last_verdict_ = OdometryVerdict::kAccepted;
     last_step_stamp_ = -1;
-    step_timing_.reset();
     resume_pending_ = true;
     if (!stopped_by_supervisor_) supervisor_.rearm();  // its timers are of the old timeline
   }
@@ -824,9 +823,10 @@ void ControllerNode::control_period() {
   // from there and no weight update is taken with the stale regressors.
   if (resume_pending_) {
     nasmc_controller_notify_stopped(&controller_);
-    step_timing_.reset();
+  } else if (step_follows_a_skip(latest_.stamp, last_step_stamp_, controller_.settings.t0)) {
+    in.freeze_adaptation = 1;
+    ++steps_after_skip_;
   }
-  if (!step_timing_.on_step(latest_.stamp, controller_.settings.t0)) in.freeze_adaptation = 1;
 
   nasmc_output out;
   const double step_start_wall = wall_now();
@@ -1073,7 +1073,8 @@ void ControllerNode::log_timing_summary() const {
       1e3 * controller_.settings.t0, odometry_period_.summary_ms().c_str(),
       static_cast<unsigned long long>(odometry_skipped_),
       static_cast<unsigned long long>(odometry_reused_));
-  ROS_INFO("steps after a skipped odometry sample, learning held: %llu", step_timing_.held_steps());
+  ROS_INFO("steps after a skipped odometry sample, learning held: %llu",
+           static_cast<unsigned long long>(steps_after_skip_));
   ROS_INFO(
       "odometry rejected: %llu non-finite, %llu backwards; guarded "
       "commands: %llu; ROS time jumped backwards %llu times",

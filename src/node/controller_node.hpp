@@ -186,6 +186,7 @@ class ControllerNode {
   bool latest_used_ = false;
   uint64_t rejected_non_finite_ = 0, rejected_backwards_ = 0;
   uint64_t odometry_skipped_ = 0;           // accepted, replaced before any step used it
+  uint64_t steps_after_skip_ = 0;           // steps that learned nothing for a skipped sample
   uint64_t odometry_reused_ = 0;            // steps that used the previous sample again
   RunningStats odometry_period_;            // header stamp interval of accepted samples
   double last_now_ = -1;                    // ROS time last seen [s]
@@ -218,7 +219,6 @@ class ControllerNode {
   bool resume_pending_ = true;      // next step starts from a zero command
   ReferenceClock reference_clock_;  // tau: where r_ref is evaluated
   double last_step_stamp_ = -1;
-  StepTimingGuard step_timing_;  // a step after a skipped sample teaches nothing
   uint64_t guarded_commands_ = 0;
   // The last travelled_path_max poses, a ring allocated (and touched) at
   // start, copied in order into travelled_ (its capacity reserved then too)

@@ -5,8 +5,6 @@
 
 #include <nav_msgs/Odometry.h>
 
-#include <cmath>
-
 namespace nasmc_node {
 
 // One odometry sample in the controller's terms.
@@ -40,30 +38,16 @@ inline bool odometry_is_stale(double sample_stamp, double now, double timeout) {
   return !(now - sample_stamp <= timeout);
 }
 
-// Whether a step may teach the networks, judged from the odometry stamps:
-// the core's one-step model holds only for odometry one period after the
-// last step's. With one skipped (a loaded computer, a timer whose phase
-// crossed the packets), x(k) holds two periods of response to one command
-// and reads as a robot with a larger g. The stamps alone decide: two nodes
-// fed the same odometry learn alike (the time a command leaves at would not
-// do: under simulated time it depends on when /clock arrives).
-class StepTimingGuard {
- public:
-  // One step: stamp of the odometry it uses [s], sample time. True: may teach.
-  bool on_step(double stamp, double t0) {
-    const bool skipped = last_stamp_ >= 0 && stamp - last_stamp_ > 1.5 * t0;
-    last_stamp_ = stamp;
-    if (skipped) ++held_steps_;
-    return !skipped;
-  }
-  // After a stop or a jump of time: the next step starts a new record.
-  void reset() { last_stamp_ = -1; }
-  unsigned long long held_steps() const { return held_steps_; }
-
- private:
-  double last_stamp_ = -1;
-  unsigned long long held_steps_ = 0;
-};
+// A step that follows a skipped odometry sample: its stamp is more than 1.5
+// periods after the last step's (< 0: no step yet). The core's one-step
+// model then does not hold (x(k) holds two periods of response to one
+// command and reads as a robot with a larger g), so the step teaches
+// nothing. Judged from the stamps alone: two nodes fed the same odometry
+// learn alike (the time a command leaves at would not do: under simulated
+// time it depends on when /clock arrives).
+inline bool step_follows_a_skip(double stamp, double last_step_stamp, double t0) {
+  return last_step_stamp >= 0 && stamp - last_step_stamp > 1.5 * t0;
+}
 
 }  // namespace nasmc_node
 

@@ -100,30 +100,13 @@ TEST(OdometryInput, Staleness) {
   EXPECT_TRUE(nasmc_node::odometry_is_stale(10.0, NAN, 0.3));
 }
 
-TEST(StepTimingGuard, RegularStepsTeach) {
-  nasmc_node::StepTimingGuard guard;
-  for (int k = 0; k < 50; ++k) EXPECT_TRUE(guard.on_step(0.1 * k, 0.1)) << "step " << k;
-  EXPECT_EQ(0u, guard.held_steps());
-}
-
-TEST(StepTimingGuard, ASkippedSampleHoldsThatStepOnly) {
-  nasmc_node::StepTimingGuard guard;
-  for (int k = 0; k < 5; ++k) ASSERT_TRUE(guard.on_step(0.1 * k, 0.1));
-  // the step after k = 4 sees the sample of k = 6: one skipped
-  EXPECT_FALSE(guard.on_step(0.6, 0.1));
-  EXPECT_TRUE(guard.on_step(0.7, 0.1));
-  // odometry stamped with a little jitter is not a skip
-  EXPECT_TRUE(guard.on_step(0.81, 0.1));
-  EXPECT_TRUE(guard.on_step(0.9, 0.1));
-  EXPECT_EQ(1u, guard.held_steps());
-}
-
-TEST(StepTimingGuard, ResetForgetsTheLastStep) {
-  nasmc_node::StepTimingGuard guard;
-  ASSERT_TRUE(guard.on_step(1.0, 0.1));
-  guard.reset();
-  // after a stop the next step comes seconds later: not a skip
-  EXPECT_TRUE(guard.on_step(9.0, 0.1));
-  EXPECT_TRUE(guard.on_step(9.1, 0.1));
-  EXPECT_EQ(0u, guard.held_steps());
+TEST(OdometryInput, AStepAfterASkippedSampleIsFound) {
+  using nasmc_node::step_follows_a_skip;
+  EXPECT_FALSE(step_follows_a_skip(0.0, -1, 0.1)) << "no step before";
+  EXPECT_FALSE(step_follows_a_skip(0.5, 0.4, 0.1));
+  EXPECT_FALSE(step_follows_a_skip(0.51, 0.4, 0.1)) << "a stamp's jitter is not a skip";
+  EXPECT_FALSE(step_follows_a_skip(0.4, 0.4, 0.1)) << "the same sample again";
+  EXPECT_TRUE(step_follows_a_skip(0.6, 0.4, 0.1)) << "the sample of 0.5 was skipped";
+  EXPECT_TRUE(step_follows_a_skip(9.0, 0.4, 0.1));
+  EXPECT_FALSE(step_follows_a_skip(0.6, 0.4, 0.2)) << "a period of 0.2 s";
 }
