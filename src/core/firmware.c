@@ -516,6 +516,22 @@ static void weigh_limits(nasmc_controller *c)
 /* Each candidate delay j predicts x(k) - x(k-1) = b_j (v_j(k-1) - x(k-1))
  * with its own firmware model v_j and a gain b_j fitted online; the
  * candidate whose a priori errors are smallest is the delay. */
+/* A g_hat the old delay estimate taught down (the robot looked weaker)
+ * may move again as at the start: below 2 g_min, its entry of P goes back
+ * to p0, within the cap on trace(P) that the fit keeps. */
+static void reopen_g_hat(nasmc_controller *c, int i)
+{
+    const nasmc_settings *s = &c->settings;
+    double(*p)[NASMC_RLS_PARAMS] = c->state.rls_cov[i];
+    double *pg = &p[NASMC_RLS_PARAMS - 1][NASMC_RLS_PARAMS - 1];
+    double trace = 0.0, raise = s->rls_initial_covariance - *pg;
+    int j;
+    if (!(c->state.w_g[i] < 2.0 * nasmc_settings_g_min(s)) || !(raise > 0.0)) return;
+    for (j = 0; j < NASMC_RLS_PARAMS; ++j) trace += p[j][j];
+    if (raise > s->rls_max_trace - trace) raise = s->rls_max_trace - trace;
+    if (raise > 0.0) *pg += raise;
+}
+
 static void estimate_delay(nasmc_controller *c)
 {
     const nasmc_settings *s = &c->settings;
@@ -576,19 +592,7 @@ static void estimate_delay(nasmc_controller *c)
         /* the regressors of the old delay are wrong for a few samples */
         for (i = 0; i < 2; ++i)
             if (fw->quiet[i] < best + 2) fw->quiet[i] = best + 2;
-        /* a g_hat the old delay taught down (the robot looked weaker) may
-         * move again as at the start */
-        for (i = 0; i < 2; ++i) {
-            double(*p)[NASMC_RLS_PARAMS] = c->state.rls_cov[i];
-            double *pg = &p[NASMC_RLS_PARAMS - 1][NASMC_RLS_PARAMS - 1];
-            double trace = 0.0, raise = s->rls_initial_covariance - *pg;
-            int j;
-            if (!(c->state.w_g[i] < 2.0 * nasmc_settings_g_min(s)) || !(raise > 0.0)) continue;
-            /* within the cap on trace(P) that the fit keeps */
-            for (j = 0; j < NASMC_RLS_PARAMS; ++j) trace += p[j][j];
-            if (raise > s->rls_max_trace - trace) raise = s->rls_max_trace - trace;
-            if (raise > 0.0) *pg += raise;
-        }
+        for (i = 0; i < 2; ++i) reopen_g_hat(c, i);
     }
 }
 
