@@ -513,9 +513,6 @@ static void weigh_limits(nasmc_controller *c)
     }
 }
 
-/* Each candidate delay j predicts x(k) - x(k-1) = b_j (v_j(k-1) - x(k-1))
- * with its own firmware model v_j and a gain b_j fitted online; the
- * candidate whose a priori errors are smallest is the delay. */
 /* A g_hat the old delay estimate taught down (the robot looked weaker)
  * may move again as at the start: below 2 g_min, its entry of P goes back
  * to p0, within the cap on trace(P) that the fit keeps. */
@@ -532,6 +529,9 @@ static void reopen_g_hat(nasmc_controller *c, int i)
     if (raise > 0.0) *pg += raise;
 }
 
+/* Each candidate delay j predicts x(k) - x(k-1) = b_j (v_j(k-1) - x(k-1))
+ * with its own firmware model v_j and a gain b_j fitted online; the
+ * candidate whose a priori errors are smallest is the delay. */
 static void estimate_delay(nasmc_controller *c)
 {
     const nasmc_settings *s = &c->settings;
